@@ -1,0 +1,147 @@
+"""``create_app()``: the FastAPI application (API, pages, viser proxy) with viser started in its lifespan."""
+
+from __future__ import annotations
+
+import logging
+from contextlib import asynccontextmanager
+from pathlib import Path
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import FileResponse, JSONResponse
+from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from app.dynamics.chain import ModelError
+from app.dynamics.validate import StateError
+
+from . import routes_robots, routes_sessions
+from .registry import RobotRegistry, UnknownRobot
+from .sessions import SessionManager
+from .settings import Settings
+from .viewer_host import ViewerHost, make_router
+
+log = logging.getLogger("robodyn")
+
+ROOT = Path(__file__).resolve().parents[2]
+STATIC = ROOT / "static"
+
+
+class BodyLimit:
+    """ASGI middleware: refuse request bodies over ``limit`` bytes with 413 (also without Content-Length)."""
+
+    def __init__(self, app, limit: int):
+        self.app = app
+        self.limit = limit
+
+    async def __call__(self, scope, receive, send):
+        if scope["type"] != "http":
+            return await self.app(scope, receive, send)
+        for k, v in scope.get("headers", []):
+            if k == b"content-length" and v.isdigit() and int(v) > self.limit:
+                return await _send_json(send, 413, f"request body larger than {self.limit} bytes")
+        seen = 0
+
+        async def limited_receive():
+            nonlocal seen
+            msg = await receive()
+            if msg["type"] == "http.request":
+                seen += len(msg.get("body", b""))
+                if seen > self.limit:
+                    raise _TooLarge()
+            return msg
+
+        try:
+            await self.app(scope, limited_receive, send)
+        except _TooLarge:
+            await _send_json(send, 413, f"request body larger than {self.limit} bytes")
+
+
+class _TooLarge(Exception):
+    pass
+
+
+async def _send_json(send, status: int, detail: str) -> None:
+    import orjson
+
+    body = orjson.dumps({"detail": detail})
+    await send({"type": "http.response.start", "status": status,
+                "headers": [(b"content-type", b"application/json"),
+                            (b"content-length", str(len(body)).encode())]})
+    await send({"type": "http.response.body", "body": body})
+
+
+def _validation_message(exc: RequestValidationError) -> str:
+    msgs = []
+    for err in exc.errors()[:5]:
+        loc = ".".join(str(p) for p in err.get("loc", ()) if p != "body")
+        msgs.append(f"{loc}: {err.get('msg')}" if loc else str(err.get("msg")))
+    return "; ".join(msgs) or "invalid request"
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    settings = settings or Settings()
+    sessions = SessionManager(settings.max_sessions)
+    host = ViewerHost(sessions)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI):
+        if settings.viewer:
+            host.start()
+        try:
+            yield
+        finally:
+            host.stop()
+
+    app = FastAPI(
+        title="RoboDyn Lab",
+        version="0.1.0",
+        description="Dynamics of robot manipulators, live: τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇, "
+        "the lecture's Newton–Euler with its trace, and the direct problem. SI units.",
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.registry = RobotRegistry(settings.max_user_robots)
+    app.state.sessions = sessions
+    app.state.viewer = host
+
+    @app.exception_handler(UnknownRobot)
+    async def unknown_robot(_: Request, exc: UnknownRobot):
+        return JSONResponse({"detail": str(exc)}, status_code=404)
+
+    @app.exception_handler(ModelError)
+    async def bad_model(_: Request, exc: ModelError):
+        return JSONResponse({"detail": str(exc)}, status_code=422)
+
+    @app.exception_handler(StateError)
+    async def bad_state(_: Request, exc: StateError):
+        return JSONResponse({"detail": str(exc)}, status_code=422)
+
+    @app.exception_handler(RequestValidationError)
+    async def bad_request(_: Request, exc: RequestValidationError):
+        return JSONResponse({"detail": _validation_message(exc)}, status_code=422)
+
+    @app.exception_handler(StarletteHTTPException)
+    async def http_error(_: Request, exc: StarletteHTTPException):
+        return JSONResponse({"detail": exc.detail}, status_code=exc.status_code)
+
+    @app.exception_handler(Exception)
+    async def internal(_: Request, exc: Exception):  # never a stack trace to the client
+        log.exception("unhandled error")
+        return JSONResponse({"detail": "internal error; the server log has the details"}, 500)
+
+    app.include_router(routes_robots.router)
+    app.include_router(routes_sessions.router)
+    app.include_router(make_router(host, settings.allowed_origins))
+
+    @app.get("/", include_in_schema=False)
+    def start_page():
+        return FileResponse(STATIC / "index.html")
+
+    @app.get("/lab/{robot_id}", include_in_schema=False)
+    def lab_page(robot_id: str):
+        return FileResponse(STATIC / "lab.html")
+
+    app.mount("/static", StaticFiles(directory=STATIC), name="static")
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
+    return app

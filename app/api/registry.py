@@ -1,0 +1,81 @@
+"""Which robots exist: the built-in library plus robots that users added (kept in memory)."""
+
+from __future__ import annotations
+
+import secrets
+import threading
+from collections import OrderedDict
+
+import numpy as np
+
+from app.dynamics.chain import ModelError, Robot
+from app.dynamics.dh import robot_from_dh
+from app.dynamics.library import builtin_robot, robot_ids
+from app.dynamics.urdf import example_robot_data_share, robot_from_urdf
+
+
+class UnknownRobot(KeyError):
+    def __init__(self, robot_id: str):
+        super().__init__(robot_id)
+        self.robot_id = robot_id
+
+    def __str__(self) -> str:
+        return f"unknown robot '{self.robot_id}'"
+
+
+class RobotRegistry:
+    """Built-in robots by id, user robots by an unguessable id ``user-…`` (least recently used evicted)."""
+
+    def __init__(self, max_user_robots: int = 200):
+        self._user: OrderedDict[str, Robot] = OrderedDict()
+        self._lock = threading.Lock()
+        self._max = max_user_robots
+        self._builtin_ids = robot_ids()
+
+    @property
+    def builtin_ids(self) -> list[str]:
+        return list(self._builtin_ids)
+
+    def get(self, robot_id: str) -> Robot:
+        if robot_id in self._builtin_ids:
+            return builtin_robot(robot_id)
+        with self._lock:
+            robot = self._user.get(robot_id)
+            if robot is not None:
+                self._user.move_to_end(robot_id)
+                return robot
+        raise UnknownRobot(robot_id)
+
+    def add(self, *, urdf: str | None = None, dh: dict | None = None) -> Robot:
+        """Build a user robot from URDF text or a DH table; raises ModelError with a message."""
+        if (urdf is None) == (dh is None):
+            raise ModelError("send exactly one of 'urdf' (URDF text) or 'dh' (a DH table)")
+        rid = "user-" + secrets.token_hex(6)
+        if urdf is not None:
+            robot = robot_from_urdf(rid, xml=urdf, package_dirs=[str(example_robot_data_share())])
+        else:
+            robot = robot_from_dh(dict(dh), robot_id=rid)
+        robot.meta["user"] = True
+        with self._lock:
+            self._user[rid] = robot
+            while len(self._user) > self._max:
+                self._user.popitem(last=False)
+        return robot
+
+
+def robot_detail(robot: Robot) -> dict:
+    """``GET /api/robots/{id}``: the summary plus named poses, default gravity and friction."""
+    out = robot.summary()
+    out.update(
+        {
+            "poses": {k: np.asarray(v).tolist() for k, v in robot.poses.items()},
+            "gravity": robot.gravity.tolist(),
+            "friction": robot.friction.tolist(),
+            "description": robot.description,
+            "frames": "dh" if robot.source == "dh" else "urdf-joint-axis",
+        }
+    )
+    for j, joint in zip(out["joints"], robot.joints, strict=True):
+        j["velocity"] = joint.velocity
+        j["effort"] = joint.effort
+    return out

@@ -1,0 +1,78 @@
+"""``/api/robots``: the robot list, user robots, and the dynamics endpoints (ARCHITECTURE.md contract)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, Path, Request
+
+from . import service
+from .json import JSON
+from .registry import RobotRegistry, robot_detail
+from .schemas import (
+    DynamicsResponse,
+    ForwardRequest,
+    ForwardResponse,
+    RneaResponse,
+    RobotCreate,
+    RobotDetail,
+    RobotSummary,
+    StateRequest,
+)
+
+router = APIRouter(prefix="/api/robots", tags=["robots"])
+
+RobotId = Annotated[str, Path(max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")]
+
+
+def get_registry(request: Request) -> RobotRegistry:
+    return request.app.state.registry
+
+
+Registry = Annotated[RobotRegistry, Depends(get_registry)]
+
+
+def _state(robot, body: StateRequest) -> service.State:
+    return service.parse_state(
+        robot, body.q, body.qd, body.qdd, gravity=body.gravity, friction=body.friction,
+        tool_load=body.tool_load.model_dump() if body.tool_load else None,
+    )
+
+
+@router.get("", response_model=list[RobotSummary], summary="List the built-in robots")
+def list_robots(registry: Registry):
+    return JSON([registry.get(rid).summary() for rid in registry.builtin_ids])
+
+
+@router.get("/{robot_id}", response_model=RobotDetail, summary="One robot, with its named poses")
+def get_robot(robot_id: RobotId, registry: Registry):
+    return JSON(robot_detail(registry.get(robot_id)))
+
+
+@router.post("", status_code=201, response_model=RobotDetail,
+             summary="Add a robot from URDF text or a DH table")
+def add_robot(body: RobotCreate, registry: Registry):
+    robot = registry.add(urdf=body.urdf, dh=body.dh)
+    return JSON(robot_detail(robot), status_code=201)
+
+
+@router.post("/{robot_id}/dynamics", response_model=DynamicsResponse,
+             summary="τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇ (+ tool load) split into its parts, and M(q)")
+def dynamics(robot_id: RobotId, body: StateRequest, registry: Registry):
+    robot = registry.get(robot_id)
+    return JSON(service.dynamics(robot, _state(robot, body)))
+
+
+@router.post("/{robot_id}/rnea", response_model=RneaResponse,
+             summary="The lecture's Newton–Euler: τ and every step of both passes")
+def rnea(robot_id: RobotId, body: StateRequest, registry: Registry):
+    robot = registry.get(robot_id)
+    return JSON(service.rnea(robot, _state(robot, body)))
+
+
+@router.post("/{robot_id}/forward-dynamics", response_model=ForwardResponse,
+             summary="The direct problem: q̈ from q, q̇ and τ")
+def forward_dynamics(robot_id: RobotId, body: ForwardRequest, registry: Registry):
+    robot = registry.get(robot_id)
+    return JSON(service.forward(robot, body.q, body.qd, body.tau, gravity=body.gravity,
+                                friction=body.friction))

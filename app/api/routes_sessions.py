@@ -1,0 +1,104 @@
+"""``/api/sessions``: one per browser tab, and the lab websocket (docs/LAB_PROTOCOL.md)."""
+
+from __future__ import annotations
+
+import asyncio
+
+import orjson
+from anyio import to_thread
+from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
+
+from .json import JSON, dumps
+from .registry import robot_detail
+from .schemas import SessionCreate, SessionInfo
+from .viewer_host import origin_allowed
+
+router = APIRouter(prefix="/api/sessions", tags=["sessions"])
+
+MAX_MESSAGE_BYTES = 64_000
+
+
+@router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
+def create_session(body: SessionCreate, request: Request):
+    robot = request.app.state.registry.get(body.robot)
+    try:
+        s = request.app.state.sessions.create(robot)
+    except OverflowError as exc:
+        raise HTTPException(429, str(exc)) from None
+    return JSON(
+        {"session": s.sid, "robot": robot_detail(robot), "viewer": f"/viser/s/{s.sid}/",
+         "ws": f"/api/sessions/{s.sid}/ws"},
+        status_code=201,
+    )
+
+
+@router.delete("/{sid}", status_code=204, summary="Close a lab session")
+def delete_session(sid: str, request: Request):
+    if not request.app.state.sessions.remove(sid):
+        raise HTTPException(404, f"unknown session '{sid}'")
+
+
+@router.get("/{sid}/scene", summary="The viewer's overlay state (for tests and tools)")
+def scene(sid: str, request: Request):
+    s = request.app.state.sessions.get(sid)
+    if s is None:
+        raise HTTPException(404, f"unknown session '{sid}'")
+    return JSON(s.scene_snapshot())
+
+
+@router.websocket("/{sid}/ws")
+async def lab_socket(ws: WebSocket, sid: str):
+    app = ws.app
+    session = app.state.sessions.get(sid)
+    if session is None:
+        await ws.close(code=4404, reason="unknown session")
+        return
+    if not origin_allowed(ws.headers, app.state.settings.allowed_origins):
+        await ws.close(code=4403, reason="origin not allowed")
+        return
+    await ws.accept()
+    session.connections += 1
+    latest: dict = {}
+    wake = asyncio.Event()
+
+    async def reader():
+        while True:
+            text = await ws.receive_text()
+            try:
+                if len(text) > MAX_MESSAGE_BYTES:
+                    raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
+                msg = orjson.loads(text)
+                if not isinstance(msg, dict) or msg.get("type") != "state":
+                    raise ValueError("expected a JSON object with type 'state'")
+            except (orjson.JSONDecodeError, ValueError) as exc:
+                await ws.send_text(dumps({"type": "error", "seq": None, "detail": str(exc)}).decode())
+                continue
+            latest["msg"] = msg  # newest wins: an unprocessed older state is overwritten
+            wake.set()
+
+    async def worker():
+        while True:
+            await wake.wait()
+            wake.clear()
+            msg = latest.pop("msg", None)
+            if msg is None:
+                continue
+            reply = await to_thread.run_sync(session.handle_state, msg)
+            await ws.send_text(dumps(reply).decode())
+            if reply["type"] == "dynamics":
+                await to_thread.run_sync(session.render)
+
+    tasks = [asyncio.create_task(reader()), asyncio.create_task(worker())]
+    try:
+        done, _ = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+        for t in done:
+            exc = t.exception()
+            if exc is not None and not isinstance(exc, WebSocketDisconnect):
+                raise exc
+    except WebSocketDisconnect:
+        pass
+    finally:
+        for t in tasks:
+            t.cancel()
+        await asyncio.gather(*tasks, return_exceptions=True)
+        session.connections -= 1

@@ -1,0 +1,106 @@
+"""pydantic request/response schemas of the HTTP API (kept apart from the domain objects)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+Vec = Annotated[list[float], Field(max_length=64)]
+Vec3 = Annotated[list[float], Field(min_length=3, max_length=3)]
+
+
+class ToolLoad(BaseModel):
+    """f_N, n_N: force (N) and moment (N·m) the robot exerts on its environment at frame {n}, in {n}."""
+
+    model_config = ConfigDict(extra="forbid")
+    force: Vec3 = [0.0, 0.0, 0.0]
+    moment: Vec3 = [0.0, 0.0, 0.0]
+
+
+class StateRequest(BaseModel):
+    """A joint state (SI: rad, m, rad/s, …) and options; gravity in the base frame, m/s²."""
+
+    model_config = ConfigDict(extra="forbid")
+    q: Vec
+    qd: Vec
+    qdd: Vec
+    gravity: Vec3 | None = Field(None, description="gravitational acceleration in frame {0}, m/s²")
+    friction: Vec | None = Field(None, description="diagonal of R (viscous friction)")
+    tool_load: ToolLoad | None = None
+
+
+class ForwardRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    q: Vec
+    qd: Vec
+    tau: Vec
+    gravity: Vec3 | None = None
+    friction: Vec | None = None
+
+
+class RobotCreate(BaseModel):
+    """Exactly one of: URDF text, or a DH table (see robots/lecture-2link/robot.toml for the keys)."""
+
+    model_config = ConfigDict(extra="forbid")
+    urdf: Annotated[str, Field(max_length=2_000_000)] | None = None
+    dh: dict[str, Any] | None = None
+
+
+class JointInfo(BaseModel):
+    name: str
+    type: Literal["revolute", "prismatic"]
+    lower: float
+    upper: float
+
+
+class RobotSummary(BaseModel):
+    id: str
+    name: str
+    dof: int
+    joints: list[JointInfo]
+
+
+class RobotDetail(RobotSummary):
+    poses: dict[str, list[float]]
+    gravity: list[float]
+    friction: list[float]
+
+
+class DynamicsResponse(BaseModel):
+    """τ = inertial + coriolis + gravity + friction + tool (N·m or N per joint); M(q)."""
+
+    tau: list[float]
+    inertial: list[float]
+    coriolis: list[float]
+    gravity: list[float]
+    friction: list[float]
+    tool: list[float]
+    mass_matrix: list[list[float]]
+
+
+class RneaStep(BaseModel):
+    pass_: Literal["forward", "backward"] = Field(alias="pass")
+    index: int
+    quantities: dict[str, list[float] | float]
+
+
+class RneaResponse(BaseModel):
+    tau: list[float]
+    steps: list[RneaStep]
+
+
+class ForwardResponse(BaseModel):
+    qdd: list[float]
+
+
+class SessionCreate(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    robot: Annotated[str, Field(max_length=100)]
+
+
+class SessionInfo(BaseModel):
+    session: str
+    robot: dict[str, Any]
+    viewer: str
+    ws: str

@@ -1,0 +1,178 @@
+"""Per-student sessions: one browser tab = one robot, one state, one pinocchio Data, one viser scene.
+
+The lab websocket feeds states in; the newest state wins (older queued ones are skipped). The numbers
+go back to the page first, then the session's viser client is updated inside ``client.atomic()``
+followed by ``client.flush()`` (without the flush every update waits for viser's batching window).
+"""
+
+from __future__ import annotations
+
+import logging
+import secrets
+import threading
+import time
+from typing import Any
+
+import numpy as np
+
+from app.dynamics.chain import Robot
+from app.dynamics.decomposition import Workspace
+from app.dynamics.validate import StateError
+
+from . import service
+
+log = logging.getLogger("robodyn.sessions")
+
+ALL_PARTS = ("total", "inertial", "coriolis", "gravity", "friction", "tool")
+
+
+class Session:
+    """State of one browser tab. Methods may be called from worker threads; a lock serialises them."""
+
+    def __init__(self, sid: str, robot: Robot):
+        self.sid = sid
+        self.robot = robot
+        self.ws = Workspace(robot)
+        self.lock = threading.RLock()
+        self.client: Any = None
+        self.scene: Any = None
+        self.last: dict | None = None  # the last good (state, overlays, result)
+        self.touched = time.monotonic()
+        self.connections = 0
+
+    # -- dynamics -------------------------------------------------------------------------------------
+    def handle_state(self, msg: dict) -> dict:
+        """Validate a lab ``state`` message, compute the dynamics, update the viewer; return the reply."""
+        seq = msg.get("seq")
+        t0 = time.perf_counter()
+        try:
+            state, overlays = self._parse(msg)
+            with self.lock:
+                result = service.dynamics(self.robot, state, self.ws)
+                self.last = {"state": state, "overlays": overlays, "result": result}
+        except StateError as exc:
+            return {"type": "error", "seq": seq, "detail": str(exc)}
+        reply = {"type": "dynamics", "seq": seq, **result,
+                 "server_ms": (time.perf_counter() - t0) * 1e3}
+        self.touched = time.monotonic()
+        return reply
+
+    def _parse(self, msg: dict) -> tuple[service.State, dict]:
+        tool = msg.get("tool_load")
+        if tool is not None and not isinstance(tool, dict):
+            raise StateError("tool_load must be an object with 'force' and 'moment'")
+        gravity = None if msg.get("gravity_on", True) else [0.0, 0.0, 0.0]
+        friction = None if msg.get("friction_on", True) else [0.0] * self.robot.dof
+        state = service.parse_state(
+            self.robot, msg.get("q"), msg.get("qd"), msg.get("qdd"),
+            gravity=gravity, friction=friction, tool_load=tool,
+        )
+        ov = msg.get("overlays") or {}
+        if not isinstance(ov, dict):
+            raise StateError("overlays must be an object")
+        parts = ov.get("parts", list(ALL_PARTS[:5]))
+        if not isinstance(parts, list) or not all(p in ALL_PARTS for p in parts):
+            raise StateError(f"overlays.parts must be a list drawn from {list(ALL_PARTS)}")
+        overlays = {"parts": parts, "frames": bool(ov.get("frames", False)),
+                    "vectors": bool(ov.get("vectors", False))}
+        return state, overlays
+
+    # -- viewer ---------------------------------------------------------------------------------------
+    def attach(self, client) -> None:
+        """A viser client for this session connected: build its scene and show the current state."""
+        from app.viewer.scene import RobotScene
+
+        with self.lock:
+            self.detach()
+            self.client = client
+            try:
+                client.gui.configure_theme(show_logo=False, show_share_button=False,
+                                           control_layout="collapsible")
+            except Exception:  # pragma: no cover - cosmetic
+                log.debug("configure_theme failed", exc_info=True)
+            self.scene = RobotScene(client.scene, self.robot)
+        self.render()
+
+    def detach(self, client=None) -> None:
+        with self.lock:
+            if client is not None and client is not self.client:
+                return
+            if self.scene is not None:
+                try:
+                    self.scene.remove()
+                except Exception:  # the client may be gone already
+                    log.debug("scene.remove failed", exc_info=True)
+            self.scene = None
+            self.client = None
+
+    def render(self) -> None:
+        """Draw the last good state in this session's viewer (if one is connected)."""
+        with self.lock:
+            scene, client, last = self.scene, self.client, self.last
+            if scene is None or client is None:
+                return
+            if last is None:
+                q = self._default_q()
+                parts = {k: np.zeros(self.robot.dof) for k in ALL_PARTS}
+                overlays = {"parts": [], "frames": False, "vectors": False}
+            else:
+                q = last["state"].q
+                r = last["result"]
+                parts = {"total": r["tau"], **{k: r[k] for k in ALL_PARTS[1:]}}
+                overlays = last["overlays"]
+            try:
+                with client.atomic():
+                    scene.update(q, parts, overlays)
+                client.flush()
+            except Exception:
+                log.exception("viewer update failed for session %s", self.sid)
+
+    def _default_q(self) -> np.ndarray:
+        poses = self.robot.poses
+        return np.asarray(next(iter(poses.values())) if poses else np.zeros(self.robot.dof))
+
+    def scene_snapshot(self) -> dict:
+        with self.lock:
+            if self.scene is None:
+                return {"connected": False}
+            return {"connected": True, **self.scene.snapshot()}
+
+
+class SessionManager:
+    """All sessions of this process; bounded in number, idle ones expire."""
+
+    def __init__(self, max_sessions: int = 500, idle_seconds: float = 600.0):
+        self._sessions: dict[str, Session] = {}
+        self._lock = threading.Lock()
+        self.max_sessions = max_sessions
+        self.idle_seconds = idle_seconds
+
+    def create(self, robot: Robot) -> Session:
+        with self._lock:
+            self._expire()
+            if len(self._sessions) >= self.max_sessions:
+                raise OverflowError("too many open sessions; close a tab or try again later")
+            sid = secrets.token_urlsafe(12)
+            s = self._sessions[sid] = Session(sid, robot)
+            return s
+
+    def get(self, sid: str) -> Session | None:
+        with self._lock:
+            return self._sessions.get(sid)
+
+    def remove(self, sid: str) -> bool:
+        with self._lock:
+            s = self._sessions.pop(sid, None)
+        if s is not None:
+            s.detach()
+        return s is not None
+
+    def _expire(self) -> None:
+        now = time.monotonic()
+        stale = [k for k, s in self._sessions.items()
+                 if s.connections == 0 and s.client is None and now - s.touched > self.idle_seconds]
+        for k in stale:
+            self._sessions.pop(k).detach()
+
+    def __len__(self) -> int:
+        return len(self._sessions)

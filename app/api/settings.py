@@ -1,0 +1,19 @@
+"""Settings of the server, in one place."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field
+
+
+class Settings(BaseModel):
+    """Server settings; ``host`` stays on loopback unless the lecturer says otherwise."""
+
+    host: str = "127.0.0.1"
+    port: int = Field(8000, ge=0, le=65535)
+    #: extra origins allowed to open the websockets (the server's own origin is always allowed)
+    allowed_origins: list[str] = []
+    max_body_bytes: int = 4_000_000
+    max_sessions: int = 500
+    max_user_robots: int = 200
+    #: start the in-process viser server (tests of the pure HTTP API can switch it off)
+    viewer: bool = True
