@@ -109,7 +109,7 @@ def robot_from_dh(table: Mapping, *, robot_id: str | None = None, motor: bool = 
             raise ModelError(f"{where}: joint limits need lower < upper, got [{lower}, {upper}]")
         massless = bool(row.get("massless", False))
         mass = check_mass(name, row.get("mass"), massless)
-        I_c = check_inertia(name, row.get("inertia", np.zeros((3, 3))))
+        I_c = check_inertia(name, row.get("inertia", np.zeros((3, 3))), massless)
         u_c = _vec3(where, "com", row.get("com"))
         friction = _num(where, "friction", row.get("friction"), 0.0)
         if friction < 0:

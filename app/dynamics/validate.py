@@ -33,10 +33,14 @@ def check_mass(link_name: str, mass: float, massless: bool = False) -> float:
     return m
 
 
-def check_inertia(link_name: str, inertia) -> np.ndarray:
+def check_inertia(link_name: str, inertia, massless: bool = False) -> np.ndarray:
     """The inertia tensor about the centre of mass, kg·m²: a finite, symmetric, positive
     semi-definite 3×3 matrix whose principal moments satisfy the triangle inequality
-    (I1 + I2 ≥ I3 for every ordering)."""
+    (I1 + I2 ≥ I3 for every ordering).
+
+    A link that is massless by design may carry a pure rotational inertia that no real body has
+    (Corke's Puma 560 link 1: I = diag(0, 0.35, 0), the lumped inertia about joint 1): for such links the
+    triangle inequality is not required."""
     try:
         I = np.asarray(inertia, dtype=float)
     except (TypeError, ValueError):
@@ -56,7 +60,7 @@ def check_inertia(link_name: str, inertia) -> np.ndarray:
             f"(principal moments {np.round(eig, 12).tolist()} kg·m²)"
         )
     a, b, c = eig
-    if a + b < c - INERTIA_TOL * scale:
+    if not massless and a + b < c - INERTIA_TOL * scale:
         raise ModelError(
             f"link '{link_name}': principal moments {np.round(eig, 12).tolist()} kg·m² violate the "
             "triangle inequality I1 + I2 ≥ I3; no real body has this inertia"
