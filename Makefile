@@ -27,7 +27,7 @@ run: $(STAMP)
 
 test: $(STAMP) browser
 	$(BIN)/ruff check app tests bench
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 lint: $(STAMP)
 	$(BIN)/ruff check app tests bench
