@@ -273,3 +273,23 @@ def test_sessions_are_independent(client):
 def test_unknown_session(client):
     assert client.post("/api/sessions", json={"robot": "nope"}).status_code == 404
     assert client.delete("/api/sessions/nope").status_code == 404
+
+
+def test_rnea_equations_and_summary(client):
+    b = {"q": [0.3, 0.5], "qd": [1.0, -0.5], "qdd": [0.2, 0.1]}
+    d = client.post("/api/robots/lecture-2link/rnea?detail=equations", json=b).json()
+    assert len(d["equations"]) == 2 * 6 + 2 * 3
+    assert d["summary"]["max_abs_difference"] < 1e-12
+    assert_close(d["summary"]["tau_pinocchio"], d["tau"])
+    assert "vd_1" in d["lecture_example"]
+    assert "equations" not in client.post("/api/robots/lecture-2link/rnea", json=b).json()
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json", "latex"])
+def test_rnea_export(client, fmt):
+    b = {"q": [0.3, 0.5], "qd": [1.0, -0.5], "qdd": [0.2, 0.1]}
+    r = client.post(f"/api/robots/lecture-2link/rnea/export?format={fmt}", json=b)
+    assert r.status_code == 200
+    assert "attachment" in r.headers["content-disposition"]
+    assert len(r.text) > 200
+    assert client.post("/api/robots/lecture-2link/rnea/export?format=xml", json=b).status_code == 422

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, Path, Request
+from fastapi import APIRouter, Depends, Path, Query, Request
+from fastapi.responses import PlainTextResponse
 
 from . import service
 from .json import JSON
@@ -65,9 +66,23 @@ def dynamics(robot_id: RobotId, body: StateRequest, registry: Registry):
 
 @router.post("/{robot_id}/rnea", response_model=RneaResponse,
              summary="The lecture's Newton–Euler: τ and every step of both passes")
-def rnea(robot_id: RobotId, body: StateRequest, registry: Registry):
+def rnea(robot_id: RobotId, body: StateRequest, registry: Registry,
+         detail: Annotated[Literal["steps", "equations"], Query()] = "steps"):
+    """``detail=equations`` adds every equation (LaTeX, numbers, inputs), the summary against
+    pinocchio and, for lecture-2link, the slide's symbolic results."""
     robot = registry.get(robot_id)
-    return JSON(service.rnea(robot, _state(robot, body)))
+    return JSON(service.rnea(robot, _state(robot, body), equations=detail == "equations"))
+
+
+@router.post("/{robot_id}/rnea/export", summary="The Newton–Euler trace as CSV, JSON or a LaTeX table",
+             response_class=PlainTextResponse)
+def rnea_export(robot_id: RobotId, body: StateRequest, registry: Registry,
+                format: Annotated[Literal["csv", "json", "latex"], Query()] = "csv"):
+    robot = registry.get(robot_id)
+    text, media = service.rnea_export(robot, _state(robot, body), format)
+    ext = {"csv": "csv", "json": "json", "latex": "tex"}[format]
+    return PlainTextResponse(text, media_type=media, headers={
+        "content-disposition": f'attachment; filename="{robot.id}-newton-euler.{ext}"'})
 
 
 @router.post("/{robot_id}/forward-dynamics", response_model=ForwardResponse,

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from app.dynamics import ne_steps
 from app.dynamics.chain import Robot
 from app.dynamics.decomposition import Workspace, decompose, workspace
 from app.dynamics.newton_euler import UNITS, newton_euler
@@ -81,13 +82,52 @@ def dynamics(robot: Robot, state: State, ws: Workspace | None = None) -> dict:
     return out
 
 
-def rnea(robot: Robot, state: State) -> dict:
-    """The teaching Newton–Euler: τ (without friction, as the recursion has none) and its steps."""
+def _trace(robot: Robot, state: State):
     trace = newton_euler(robot, state.q, state.qd, state.qdd,
                          gravity=state.gravity, f_N=state.f_N, n_N=state.n_N)
     _check_finite({"tau": trace.tau})
-    return {"tau": trace.tau, "steps": trace.steps, "units": UNITS,
-            "frames": "dh" if robot.source == "dh" else "urdf-joint-axis"}
+    return trace
+
+
+def rnea(robot: Robot, state: State, *, equations: bool = False) -> dict:
+    """The teaching Newton–Euler: τ (without friction, as the recursion has none) and its steps.
+
+    With ``equations``: every equation of both passes (LaTeX, numbers, inputs, where to draw it), the
+    summary τ(recursion) vs τ(pinocchio), and for the lecture's two-link arm the slide's symbolic
+    results."""
+    trace = _trace(robot, state)
+    out = {"tau": trace.tau, "steps": trace.steps, "units": UNITS,
+           "frames": "dh" if robot.source == "dh" else "urdf-joint-axis"}
+    if equations:
+        out["equations"] = ne_steps.explain(robot, trace, state.q, state.qd, state.qdd,
+                                            gravity=state.gravity, f_N=state.f_N, n_N=state.n_N)
+        tau_pin = pinocchio_tau(robot, state)
+        out["summary"] = {"tau_recursion": trace.tau, "tau_pinocchio": tau_pin,
+                          "difference": trace.tau - tau_pin,
+                          "max_abs_difference": float(np.abs(trace.tau - tau_pin).max())}
+        example = ne_steps.lecture_example_symbols(robot, state.q, state.qd, state.qdd, state.gravity)
+        if example is not None:
+            out["lecture_example"] = example
+    return out
+
+
+def pinocchio_tau(robot: Robot, state: State) -> np.ndarray:
+    """pinocchio's τ for the same inputs as the recursion (rnea, plus the tool load's share)."""
+    d = decompose(robot, state.q, state.qd, state.qdd, gravity=state.gravity,
+                  friction=np.zeros(robot.dof), f_N=state.f_N, n_N=state.n_N)
+    return d.tau
+
+
+def rnea_export(robot: Robot, state: State, fmt: str) -> tuple[str, str]:
+    """The trace as ``csv``, ``json`` or ``latex`` text; returns (text, media type)."""
+    trace = _trace(robot, state)
+    if fmt == "csv":
+        return ne_steps.to_csv(trace.steps), "text/csv"
+    if fmt == "json":
+        return ne_steps.to_json(trace.steps, trace.tau), "application/json"
+    if fmt == "latex":
+        return ne_steps.to_latex(trace.steps, robot.name), "application/x-latex"
+    raise StateError(f"unknown export format '{fmt}' (csv, json or latex)")
 
 
 def forward(robot: Robot, q, qd, tau, *, gravity=None, friction=None) -> dict:
