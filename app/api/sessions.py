@@ -80,18 +80,24 @@ class Session:
     # -- viewer ---------------------------------------------------------------------------------------
     def attach(self, client) -> None:
         """A viser client for this session connected: build its scene and show the current state."""
+        from app.viewer.camera import apply_view
         from app.viewer.scene import RobotScene
 
         with self.lock:
             self.detach()
             self.client = client
             try:
-                client.gui.configure_theme(show_logo=False, show_share_button=False,
-                                           control_layout="collapsible")
+                client.gui.configure_theme(show_logo=False, show_share_button=False)
+                client.gui.main_panel.minimize()  # the lab page has its own controls
             except Exception:  # pragma: no cover - cosmetic
                 log.debug("configure_theme failed", exc_info=True)
             self.scene = RobotScene(client.scene, self.robot)
         self.render()
+        try:
+            if not apply_view(client, self.robot):
+                log.warning("viewer camera of session %s: the client did not report its camera", self.sid)
+        except Exception:  # the client may have gone; the view is cosmetic
+            log.debug("camera setup failed", exc_info=True)
 
     def detach(self, client=None) -> None:
         with self.lock:
