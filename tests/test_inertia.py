@@ -155,11 +155,13 @@ def test_inertia_ellipsoid_against_monte_carlo_solid_ellipsoid():
     pts = pts[np.sum(pts**2, axis=1) <= 1.0][:400_000] * a
     dm = m / len(pts)
     x, y, z = pts.T
-    I = dm * np.array([
-        [np.sum(y**2 + z**2), -np.sum(x * y), -np.sum(x * z)],
-        [-np.sum(x * y), np.sum(x**2 + z**2), -np.sum(y * z)],
-        [-np.sum(x * z), -np.sum(y * z), np.sum(x**2 + y**2)],
-    ])
+    I = dm * np.array(
+        [
+            [np.sum(y**2 + z**2), -np.sum(x * y), -np.sum(x * z)],
+            [-np.sum(x * y), np.sum(x**2 + z**2), -np.sum(y * z)],
+            [-np.sum(x * z), -np.sum(y * z), np.sum(x**2 + y**2)],
+        ]
+    )
     e = inertia_ellipsoid(I, m)
     np.testing.assert_allclose(e.semi_axes, np.sort(a)[::-1], rtol=1e-2)
     # the longest semi-axis lies along x

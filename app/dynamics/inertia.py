@@ -110,11 +110,13 @@ def cuboid_inertia_corner(m: float, w: float, l: float, h: float) -> np.ndarray:
     w = _scalar("edge length w", w)
     l = _scalar("edge length l", l)
     h = _scalar("edge length h", h)
-    return np.array([
-        [m / 3 * (l * l + h * h), -m / 4 * w * l, -m / 4 * h * w],
-        [-m / 4 * w * l, m / 3 * (w * w + h * h), -m / 4 * h * l],
-        [-m / 4 * h * w, -m / 4 * h * l, m / 3 * (l * l + w * w)],
-    ])
+    return np.array(
+        [
+            [m / 3 * (l * l + h * h), -m / 4 * w * l, -m / 4 * h * w],
+            [-m / 4 * w * l, m / 3 * (w * w + h * h), -m / 4 * h * l],
+            [-m / 4 * h * w, -m / 4 * h * l, m / 3 * (l * l + w * w)],
+        ]
+    )
 
 
 def cuboid_inertia_center(m: float, w: float, l: float, h: float) -> np.ndarray:
