@@ -1,0 +1,529 @@
+"""Direct dynamics ("Direktes dynamisches Problem"): the equation of motion (8.1) solved for θ̈ and
+integrated in time.
+
+    τ = M(θ)·θ̈ + n(θ, θ̇) + g(θ) + R·θ̇          (8.1)
+    θ̈ = M(θ)⁻¹ · (τ − n(θ, θ̇) − g(θ) − R·θ̇)
+
+Two implementations that must agree:
+
+* :func:`forward_dynamics` — pinocchio's articulated-body algorithm ``aba`` with the friction term
+  subtracted from τ first: ``aba(q, q̇, τ − Rq̇)``. (Checked for pinocchio 4.1: ``aba`` and ``crba``
+  include ``model.armature`` on M's diagonal, and ``aba`` ignores ``model.damping``, so Rq̇ is ours
+  to subtract; it is not subtracted twice.)
+* :func:`forward_dynamics_teaching` — the lecture's way: M, n, g from the Newton–Euler recursion
+  (:func:`.decomposition.decompose_teaching`) and one linear solve.
+
+:class:`Simulation` keeps one robot's state (t, θ, θ̇) so a lab session can step it live, with a
+fixed step ``dt`` (s) and either the semi-implicit (symplectic) Euler method or classical RK4, and
+a torque source (:class:`ZeroTorque`, :class:`ConstantTorque`, :class:`GravityCompensation`,
+:class:`PDGravityCompensation`, :class:`ComputedTorque`). It books the energies: kinetic
+½θ̇ᵀM(θ)θ̇, potential −Σ m_i gᵀ c_i (pinocchio's ``computePotentialEnergy``; the teaching twin sums
+over the lecture frames), the energy lost to friction ∫θ̇ᵀRθ̇ dt and the work done by the drives
+∫τᵀθ̇ dt, so that e_kin + e_pot + lost − work stays constant.
+
+Units: θ in rad (revolute) or m (prismatic), θ̇ in rad/s or m/s, τ in N·m or N, energies in J,
+time in s; gravity is the gravitational acceleration in the root frame (m/s²), friction the
+diagonal of R (N·m·s/rad or N·s/m). Joint limits are not enforced (a free prismatic joint falls).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal, Protocol
+
+import numpy as np
+import pinocchio as pin
+
+from .chain import Robot, frame_poses
+from .decomposition import Workspace, decompose_teaching, mass_matrix, workspace
+from .validate import StateError
+
+Method = Literal["rk4", "semi-implicit-euler"]
+Dynamics = Literal["pinocchio", "teaching"]
+METHODS: tuple[str, ...] = ("rk4", "semi-implicit-euler")
+#: Largest step the integrator accepts (s); a teaching robot needs ≤ 10 ms to stay accurate.
+MAX_DT = 0.05
+
+
+class SimulationError(StateError):
+    """The simulation cannot go on (bad settings, or the state stopped being finite)."""
+
+
+def _friction(robot: Robot, friction) -> np.ndarray:
+    return robot.friction if friction is None else np.asarray(friction, dtype=float)
+
+
+def forward_dynamics(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    tau: np.ndarray,
+    gravity: np.ndarray | None = None,
+    friction: np.ndarray | None = None,
+    *,
+    ws: Workspace | None = None,
+) -> np.ndarray:
+    """θ̈ (rad/s² or m/s²) from θ, θ̇, τ by pinocchio's ABA: θ̈ = M⁻¹(τ − Rθ̇ − n − g), eq. (8.1).
+
+    ``gravity`` in the root frame (m/s², default the robot's own), ``friction`` the diagonal of R
+    (default the robot's own); armature (if any) is part of M.
+    """
+    ws = ws or workspace(robot)
+    ws.set_gravity(gravity)
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    u = np.asarray(tau, dtype=float) - _friction(robot, friction) * qd
+    return pin.aba(ws.model, ws.data, q, qd, u).copy()
+
+
+def forward_dynamics_teaching(
+    robot: Robot,
+    q: np.ndarray,
+    qd: np.ndarray,
+    tau: np.ndarray,
+    gravity: np.ndarray | None = None,
+    friction: np.ndarray | None = None,
+) -> np.ndarray:
+    """θ̈ = M(θ)⁻¹ · (τ − n(θ, θ̇) − g(θ) − Rθ̇) with M, n, g from the lecture's Newton–Euler recursion."""
+    n = robot.dof
+    d = decompose_teaching(robot, q, qd, np.zeros(n), gravity=gravity, friction=friction)
+    rhs = np.asarray(tau, dtype=float) - d.coriolis - d.gravity - d.friction
+    return np.linalg.solve(d.mass_matrix, rhs)
+
+
+def potential_energy_teaching(robot: Robot, q: np.ndarray, gravity: np.ndarray | None = None) -> float:
+    """e_pot = Σ_i −m_i gᵀ c_i (J), c_i the centre of mass of link i in the root frame (lecture:
+    e_pot,i = −m_i ⁰gᵀ ⁰u_Ci, with e_pot,ref = 0)."""
+    g = robot.gravity if gravity is None else np.asarray(gravity, dtype=float)
+    poses = frame_poses(robot, np.asarray(q, dtype=float))
+    e = 0.0
+    for i, link in enumerate(robot.links, start=1):
+        c = poses[i][:3, :3] @ link.u_c + poses[i][:3, 3]
+        e -= link.mass * float(g @ c)
+    return e
+
+
+# ---------------------------------------------------------------------------------------------
+# the plant: one robot with its gravity, friction and a private pinocchio workspace
+
+
+class Plant:
+    """A robot as the simulation and its controllers see it: θ̈ = f(θ, θ̇, τ) and the model terms
+    M(θ), g(θ), n(θ, θ̇) + g(θ), Rθ̇ (SI units, see the module docstring). Owns its ``pin.Data``."""
+
+    def __init__(self, robot: Robot, *, gravity=None, friction=None, dynamics: Dynamics = "pinocchio"):
+        if dynamics not in ("pinocchio", "teaching"):
+            raise SimulationError(f"dynamics must be 'pinocchio' or 'teaching', got {dynamics!r}")
+        self.robot = robot
+        self.dynamics = dynamics
+        self.gravity = robot.gravity.copy() if gravity is None else np.asarray(gravity, dtype=float)
+        self.friction = _friction(robot, friction).copy()
+        if self.gravity.shape != (3,) or not np.all(np.isfinite(self.gravity)):
+            raise SimulationError(f"gravity must be 3 finite numbers (m/s²), got {gravity!r}")
+        if self.friction.shape != (robot.dof,) or np.any(self.friction < 0):
+            raise SimulationError(f"friction must be {robot.dof} numbers ≥ 0, got {friction!r}")
+        self.ws = Workspace(robot)
+        self.ws.set_gravity(self.gravity)
+
+    @property
+    def dof(self) -> int:
+        return self.robot.dof
+
+    def qdd(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        if self.dynamics == "teaching":
+            return forward_dynamics_teaching(self.robot, q, qd, tau, self.gravity, self.friction)
+        return forward_dynamics(self.robot, q, qd, tau, self.gravity, self.friction, ws=self.ws)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        return mass_matrix(self.robot, q, self.ws)
+
+    def gravity_torque(self, q: np.ndarray) -> np.ndarray:
+        """g(θ) (N·m or N)."""
+        return pin.computeGeneralizedGravity(self.ws.model, self.ws.data, q).copy()
+
+    def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """n(θ, θ̇) + g(θ) (N·m or N)."""
+        return pin.nonLinearEffects(self.ws.model, self.ws.data, q, qd).copy()
+
+    def friction_torque(self, qd: np.ndarray) -> np.ndarray:
+        return self.friction * qd
+
+    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> float:
+        """½ θ̇ᵀ M(θ) θ̇ (J), armature included."""
+        return 0.5 * float(qd @ self.mass_matrix(q) @ qd)
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """−Σ m_i gᵀ c_i (J)."""
+        if self.dynamics == "teaching":
+            return potential_energy_teaching(self.robot, q, self.gravity)
+        return float(pin.computePotentialEnergy(self.ws.model, self.ws.data, q))
+
+
+# ---------------------------------------------------------------------------------------------
+# torque sources
+
+
+class TorqueSource(Protocol):
+    """τ(t, θ, θ̇) for the drives (N·m or N); may use the plant's model terms."""
+
+    def __call__(self, t: float, q: np.ndarray, qd: np.ndarray, plant: Plant) -> np.ndarray: ...
+
+
+def _gain(name: str, k, n: int) -> np.ndarray:
+    v = np.broadcast_to(np.asarray(k, dtype=float), (n,)).copy()
+    if not np.all(np.isfinite(v)) or np.any(v < 0):
+        raise SimulationError(f"{name} must be finite and ≥ 0, got {k!r}")
+    return v
+
+
+def _target(name: str, x, n: int) -> np.ndarray:
+    v = np.asarray(x, dtype=float)
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise SimulationError(f"{name} must have {n} finite entries, got {x!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class ZeroTorque:
+    """τ = 0: the arm moves under gravity (and friction) alone."""
+
+    def __call__(self, t, q, qd, plant):
+        return np.zeros(plant.dof)
+
+
+@dataclass(frozen=True)
+class ConstantTorque:
+    """τ = const (N·m or N)."""
+
+    tau: np.ndarray
+
+    def __call__(self, t, q, qd, plant):
+        return np.asarray(self.tau, dtype=float).copy()
+
+
+@dataclass(frozen=True)
+class GravityCompensation:
+    """τ = g(θ): holds any pose against gravity (the arm keeps its velocity, less friction)."""
+
+    def __call__(self, t, q, qd, plant):
+        return plant.gravity_torque(q)
+
+
+@dataclass(frozen=True)
+class PDGravityCompensation:
+    """τ = K_p (θ_d − θ) − K_d θ̇ + g(θ): a PD controller with gravity compensation (gains per joint:
+    K_p in N·m/rad or N/m, K_d in N·m·s/rad or N·s/m)."""
+
+    q_target: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+
+    def __call__(self, t, q, qd, plant):
+        return self.kp * (self.q_target - q) - self.kd * qd + plant.gravity_torque(q)
+
+
+@dataclass(frozen=True)
+class ComputedTorque:
+    """Computed-torque control towards a target pose: τ = M(θ)(θ̈_d + K_d(θ̇_d − θ̇) + K_p(θ_d − θ))
+    + n(θ, θ̇) + g(θ) + Rθ̇, so that with an exact model the error e = θ_d − θ obeys
+    ë + K_d ė + K_p e = 0 joint by joint (K_p in 1/s², K_d in 1/s)."""
+
+    q_target: np.ndarray
+    kp: np.ndarray
+    kd: np.ndarray
+    qd_target: np.ndarray | None = None
+    qdd_target: np.ndarray | None = None
+
+    def __call__(self, t, q, qd, plant):
+        n = plant.dof
+        qd_t = np.zeros(n) if self.qd_target is None else self.qd_target
+        qdd_t = np.zeros(n) if self.qdd_target is None else self.qdd_target
+        v = qdd_t + self.kd * (qd_t - qd) + self.kp * (self.q_target - q)
+        return plant.mass_matrix(q) @ v + plant.bias(q, qd) + plant.friction_torque(qd)
+
+
+TORQUE_SOURCES: tuple[str, ...] = ("zero", "constant", "gravity", "pd", "computed-torque")
+
+
+def torque_source(kind: str, dof: int, **params) -> TorqueSource:
+    """A torque source by name (for the lab's controls):
+
+    * ``"zero"``; ``"constant"`` with ``tau``; ``"gravity"`` (gravity compensation);
+    * ``"pd"`` with ``q_target``, ``kp`` (default 50), ``kd`` (default 10) — PD + gravity compensation;
+    * ``"computed-torque"`` with ``q_target``, ``kp`` (default 25 1/s²), ``kd`` (default 10 1/s).
+    """
+    if kind == "zero":
+        return ZeroTorque()
+    if kind == "constant":
+        return ConstantTorque(_target("tau", params.get("tau", np.zeros(dof)), dof))
+    if kind == "gravity":
+        return GravityCompensation()
+    if kind == "pd":
+        return PDGravityCompensation(_target("q_target", params.get("q_target"), dof),
+                                     _gain("kp", params.get("kp", 50.0), dof),
+                                     _gain("kd", params.get("kd", 10.0), dof))
+    if kind == "computed-torque":
+        return ComputedTorque(_target("q_target", params.get("q_target"), dof),
+                              _gain("kp", params.get("kp", 25.0), dof),
+                              _gain("kd", params.get("kd", 10.0), dof))
+    raise SimulationError(f"unknown torque source {kind!r}; expected one of {', '.join(TORQUE_SOURCES)}")
+
+
+# ---------------------------------------------------------------------------------------------
+# the simulation
+
+
+@dataclass(frozen=True)
+class SimState:
+    """The state at time ``t`` (s): θ, θ̇, and θ̈, τ at that state; ``friction_loss`` = ∫θ̇ᵀRθ̇ dt
+    and ``work_in`` = ∫τᵀθ̇ dt since the last reset (J)."""
+
+    t: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    friction_loss: float
+    work_in: float
+
+
+@dataclass(frozen=True)
+class Energies:
+    """Energies in J: ``total`` = kinetic + potential; ``balance`` = total + friction_loss − work_in
+    is constant along an exact solution."""
+
+    kinetic: float
+    potential: float
+    total: float
+    friction_loss: float
+    work_in: float
+
+    @property
+    def balance(self) -> float:
+        return self.total + self.friction_loss - self.work_in
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Samples of a run: ``t`` (k,), ``q``, ``qd``, ``tau`` (k, n), energies (k,) in J."""
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    kinetic: np.ndarray
+    potential: np.ndarray
+    friction_loss: np.ndarray
+    work_in: np.ndarray
+
+    @property
+    def total(self) -> np.ndarray:
+        return self.kinetic + self.potential
+
+
+class Simulation:
+    """One robot's motion, stepped with a fixed ``dt`` (s) by ``method`` ("rk4" or
+    "semi-implicit-euler") under a torque source (default :class:`ZeroTorque`).
+
+    Thread-safe: a lock guards the state, so a lab session may step it from viser's callback
+    threads. The pinocchio data belongs to this simulation alone.
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        q0: Sequence[float] | None = None,
+        qd0: Sequence[float] | None = None,
+        *,
+        dt: float = 1e-3,
+        method: Method = "rk4",
+        torque: TorqueSource | None = None,
+        gravity: Sequence[float] | None = None,
+        friction: Sequence[float] | None = None,
+        dynamics: Dynamics = "pinocchio",
+    ):
+        self.plant = Plant(robot, gravity=gravity, friction=friction, dynamics=dynamics)
+        self._lock = threading.RLock()
+        self.dt = dt
+        self.method = method
+        self.torque = torque or ZeroTorque()
+        self.reset(q0, qd0)
+
+    # -- settings ---------------------------------------------------------------------------
+    @property
+    def robot(self) -> Robot:
+        return self.plant.robot
+
+    @property
+    def dt(self) -> float:
+        return self._dt
+
+    @dt.setter
+    def dt(self, value: float) -> None:
+        v = float(value)
+        if not (0.0 < v <= MAX_DT):
+            raise SimulationError(f"dt must be in (0, {MAX_DT}] s, got {value!r}")
+        self._dt = v
+
+    @property
+    def method(self) -> str:
+        return self._method
+
+    @method.setter
+    def method(self, value: str) -> None:
+        if value not in METHODS:
+            raise SimulationError(f"method must be one of {METHODS}, got {value!r}")
+        self._method = value
+
+    @property
+    def torque(self) -> TorqueSource:
+        return self._torque
+
+    @torque.setter
+    def torque(self, source: TorqueSource) -> None:
+        if not callable(source):
+            raise SimulationError("a torque source must be callable as source(t, q, qd, plant)")
+        self._torque = source
+
+    # -- state --------------------------------------------------------------------------------
+    def reset(self, q0: Sequence[float] | None = None, qd0: Sequence[float] | None = None) -> SimState:
+        """Start again at t = 0 from θ0 (default: zero pose) and θ̇0 (default: rest)."""
+        n = self.robot.dof
+        q = np.zeros(n) if q0 is None else _target("q0", q0, n)
+        qd = np.zeros(n) if qd0 is None else _target("qd0", qd0, n)
+        with self._lock:
+            self._t, self._q, self._qd = 0.0, q.copy(), qd.copy()
+            self._loss = self._work = 0.0
+            self._refresh()
+            return self._state
+
+    @property
+    def state(self) -> SimState:
+        with self._lock:
+            return self._state
+
+    def _refresh(self) -> None:
+        tau = np.asarray(self._torque(self._t, self._q, self._qd, self.plant), dtype=float)
+        qdd = self.plant.qdd(self._q, self._qd, tau)
+        self._state = SimState(self._t, self._q.copy(), self._qd.copy(), qdd, tau,
+                               self._loss, self._work)
+
+    def energies(self) -> Energies:
+        with self._lock:
+            ek = self.plant.kinetic_energy(self._q, self._qd)
+            ep = self.plant.potential_energy(self._q)
+            return Energies(ek, ep, ek + ep, self._loss, self._work)
+
+    # -- stepping -----------------------------------------------------------------------------
+    def _f(self, t: float, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        tau = np.asarray(self._torque(t, q, qd, self.plant), dtype=float)
+        return self.plant.qdd(q, qd, tau), tau
+
+    def _step_rk4(self, h: float) -> None:
+        """Classical RK4 on y = (θ, θ̇, lost, work) with ẏ = (θ̇, θ̈, θ̇ᵀRθ̇, τᵀθ̇)."""
+        t, q, qd = self._t, self._q, self._qd
+        R = self.plant.friction
+
+        def deriv(tt, qq, vv):
+            a, tau = self._f(tt, qq, vv)
+            return vv, a, float(vv @ (R * vv)), float(tau @ vv)
+
+        k1 = deriv(t, q, qd)
+        k2 = deriv(t + h / 2, q + h / 2 * k1[0], qd + h / 2 * k1[1])
+        k3 = deriv(t + h / 2, q + h / 2 * k2[0], qd + h / 2 * k2[1])
+        k4 = deriv(t + h, q + h * k3[0], qd + h * k3[1])
+        w = h / 6.0
+        q_new = q + w * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+        qd_new = qd + w * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+        self._commit(t + h, q_new, qd_new,
+                     self._loss + w * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]),
+                     self._work + w * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]))
+
+    def _step_euler(self, h: float) -> None:
+        """Semi-implicit Euler: θ̇ₖ₊₁ = θ̇ₖ + h θ̈(θₖ, θ̇ₖ), θₖ₊₁ = θₖ + h θ̇ₖ₊₁ (symplectic)."""
+        qdd, tau = self._f(self._t, self._q, self._qd)
+        qd_new = self._qd + h * qdd
+        q_new = self._q + h * qd_new
+        R = self.plant.friction
+        self._commit(self._t + h, q_new, qd_new,
+                     self._loss + h * float(qd_new @ (R * qd_new)),
+                     self._work + h * float(tau @ qd_new))
+
+    def _commit(self, t, q, qd, loss, work) -> None:
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            raise SimulationError(
+                f"the state stopped being finite at t = {t:.6g} s; lower dt or the torques"
+            )
+        self._t, self._q, self._qd, self._loss, self._work = t, q, qd, loss, work
+
+    def step(self, steps: int = 1) -> SimState:
+        """Advance by ``steps`` steps of ``dt``; returns the new state."""
+        if steps < 0:
+            raise SimulationError(f"steps must be ≥ 0, got {steps}")
+        with self._lock:
+            stepper = self._step_rk4 if self._method == "rk4" else self._step_euler
+            for _ in range(int(steps)):
+                stepper(self._dt)
+            self._refresh()
+            return self._state
+
+    def advance(self, duration: float) -> SimState:
+        """Advance by ``duration`` seconds (rounded to whole steps)."""
+        return self.step(round(float(duration) / self._dt))
+
+    def run(self, duration: float, *, every: int = 1) -> Trajectory:
+        """Advance by ``duration`` s and return samples every ``every`` steps (the start included)."""
+        total = round(float(duration) / self._dt)
+        every = max(1, int(every))
+        ts, qs, qds, taus, ek, ep, loss, work = [], [], [], [], [], [], [], []
+        with self._lock:
+            for k in range(total + 1):
+                if k % every == 0 or k == total:
+                    s = self._state
+                    e = self.energies()
+                    ts.append(s.t)
+                    qs.append(s.q)
+                    qds.append(s.qd)
+                    taus.append(s.tau)
+                    ek.append(e.kinetic)
+                    ep.append(e.potential)
+                    loss.append(e.friction_loss)
+                    work.append(e.work_in)
+                if k < total:
+                    self.step(1)
+        return Trajectory(np.array(ts), np.array(qs), np.array(qds), np.array(taus),
+                          np.array(ek), np.array(ep), np.array(loss), np.array(work))
+
+
+def simulate(robot: Robot, q0, qd0, duration: float, *, dt: float = 1e-3, method: Method = "rk4",
+             torque: TorqueSource | None = None, gravity=None, friction=None,
+             dynamics: Dynamics = "pinocchio", every: int = 1) -> Trajectory:
+    """Convenience: a fresh :class:`Simulation` run for ``duration`` s."""
+    sim = Simulation(robot, q0, qd0, dt=dt, method=method, torque=torque, gravity=gravity,
+                     friction=friction, dynamics=dynamics)
+    return sim.run(duration, every=every)
+
+
+__all__ = [
+    "METHODS",
+    "TORQUE_SOURCES",
+    "ComputedTorque",
+    "ConstantTorque",
+    "Energies",
+    "GravityCompensation",
+    "PDGravityCompensation",
+    "Plant",
+    "SimState",
+    "Simulation",
+    "SimulationError",
+    "TorqueSource",
+    "Trajectory",
+    "ZeroTorque",
+    "forward_dynamics",
+    "forward_dynamics_teaching",
+    "potential_energy_teaching",
+    "simulate",
+    "torque_source",
+]
