@@ -1,0 +1,47 @@
+// Number formatting for tables and fields (SI inside, rounded only for display).
+
+const MINUS = "\u2212";
+
+/** Fixed decimals, a real minus sign, no "−0.000"; large or tiny magnitudes in exponent form. */
+export function fmt(v, decimals = 3) {
+  if (!Number.isFinite(v)) return String(v);
+  const a = Math.abs(v);
+  let s;
+  if (a !== 0 && (a >= 1e6 || a < 10 ** -decimals / 2)) {
+    s = a < 10 ** -decimals / 2 ? (0).toFixed(decimals) : v.toExponential(2);
+  } else {
+    s = v.toFixed(decimals);
+  }
+  if (/^-0\.?0*$/.test(s)) s = s.slice(1);
+  return s.replace("-", MINUS);
+}
+
+/** About 3 significant digits (for the mass matrix cells). */
+export function fmtSig(v) {
+  if (!Number.isFinite(v)) return String(v);
+  const a = Math.abs(v);
+  let s;
+  if (a === 0 || a < 5e-5) s = "0";
+  else if (a >= 1000) s = v.toFixed(0);
+  else if (a >= 100) s = v.toFixed(1);
+  else if (a >= 10) s = v.toFixed(2);
+  else if (a >= 0.01) s = v.toFixed(3);
+  else s = v.toExponential(1);
+  if (/^-0\.?0*$/.test(s)) s = s.slice(1);
+  return s.replace("-", MINUS);
+}
+
+/** A value for an <input type=number>: plain ASCII, trimmed trailing zeros. */
+export function fieldValue(v, decimals) {
+  if (!Number.isFinite(v)) return "";
+  const s = v.toFixed(decimals);
+  const trimmed = s.includes(".") ? s.replace(/0+$/, "").replace(/\.$/, "") : s;
+  return trimmed === "-0" ? "0" : trimmed;
+}
+
+/** Parse what a user typed: accepts a decimal comma (German keyboards). NaN if not a number. */
+export function parseNumber(text) {
+  const s = String(text).trim().replace(",", ".").replace(MINUS, "-");
+  if (s === "" || !/^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/.test(s)) return NaN;
+  return Number(s);
+}

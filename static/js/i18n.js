@@ -1,0 +1,99 @@
+// UI strings in German and English (static/i18n/{de,en}.json).
+//
+// The language is `?lang=de|en` if given (for this page only: a lecturer's link does not change a
+// student's preference), else localStorage["robodyn.lang"], else the browser's language.
+// Elements carry `data-i18n="key"` (text), `data-i18n-title`, `data-i18n-placeholder`,
+// `data-i18n-aria-label`; `apply()` fills them. A "robodyn:lang" event tells dynamic parts to
+// re-render after `setLang()`.
+
+export const LANGS = ["de", "en"];
+const STORAGE_KEY = "robodyn.lang";
+
+const dicts = {};
+let current = "en";
+
+function storedLang() {
+  try {
+    return localStorage.getItem(STORAGE_KEY);
+  } catch {
+    return null; // storage disabled (private mode, file://)
+  }
+}
+
+export function detectLang(search = location.search) {
+  const fromUrl = new URLSearchParams(search).get("lang");
+  if (LANGS.includes(fromUrl)) return fromUrl;
+  const stored = storedLang();
+  if (LANGS.includes(stored)) return stored;
+  const nav = (navigator.language || "en").slice(0, 2).toLowerCase();
+  return LANGS.includes(nav) ? nav : "en";
+}
+
+async function load(lang) {
+  if (!dicts[lang]) {
+    const res = await fetch(`/static/i18n/${lang}.json`);
+    if (!res.ok) throw new Error(`i18n/${lang}.json: HTTP ${res.status}`);
+    dicts[lang] = await res.json();
+  }
+  return dicts[lang];
+}
+
+export async function initI18n() {
+  current = detectLang();
+  await Promise.all([load(current), load("en")]);
+  document.documentElement.lang = current;
+  apply();
+  return current;
+}
+
+export function getLang() {
+  return current;
+}
+
+/** The string for `key` with `{name}` placeholders filled from `params`. */
+export function t(key, params = {}) {
+  let s = dicts[current]?.[key] ?? dicts.en?.[key];
+  if (s === undefined) {
+    console.warn(`i18n: missing key ${key}`);
+    s = key;
+  }
+  return s.replace(/\{(\w+)\}/g, (m, name) => (name in params ? String(params[name]) : m));
+}
+
+export function apply(root = document) {
+  for (const el of root.querySelectorAll("[data-i18n]")) el.textContent = t(el.dataset.i18n);
+  for (const [attr, key] of [
+    ["title", "i18nTitle"],
+    ["placeholder", "i18nPlaceholder"],
+    ["aria-label", "i18nAriaLabel"],
+  ]) {
+    for (const el of root.querySelectorAll(`[data-i18n-${attr}]`)) el.setAttribute(attr, t(el.dataset[key]));
+  }
+  for (const btn of root.querySelectorAll("[data-lang-button]")) {
+    const on = btn.dataset.langButton === current;
+    btn.setAttribute("aria-pressed", String(on));
+  }
+}
+
+export async function setLang(lang, { persist = true } = {}) {
+  if (!LANGS.includes(lang)) return;
+  await load(lang);
+  current = lang;
+  if (persist) {
+    try {
+      localStorage.setItem(STORAGE_KEY, lang);
+    } catch {
+      /* storage disabled: the switch still works for this page */
+    }
+  }
+  document.documentElement.lang = lang;
+  apply();
+  window.dispatchEvent(new CustomEvent("robodyn:lang", { detail: { lang } }));
+}
+
+/** Wire the DE/EN buttons (`<button data-lang-button="de">`) inside `root`. */
+export function bindLangButtons(root = document) {
+  for (const btn of root.querySelectorAll("[data-lang-button]")) {
+    btn.addEventListener("click", () => setLang(btn.dataset.langButton));
+  }
+}

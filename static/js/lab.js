@@ -1,0 +1,499 @@
+// The live lab for one robot (/lab/{robot_id}); contract: docs/LAB_PROTOCOL.md.
+//
+// Flow: POST /api/sessions → iframe = session.viewer, websocket = session.ws → on every slider
+// `input` event a `state` message with a new seq → render the `dynamics` answer unless a newer one
+// was rendered already (latest value wins on the client too) → window.__robodyn.lastRender.
+
+import { api, ApiError, findUserRobot, ensureRobot } from "./api.js";
+import { initI18n, t, getLang, bindLangButtons, apply as applyI18n } from "./i18n.js";
+import { jointString } from "./joints.js";
+import { loadParts } from "./parts.js";
+import { parseNumber } from "./format.js";
+import { parseQuery, toQuery, stateMessage, ranges, clamp, ALL_PARTS } from "./lab/state.js";
+import { LabSocket } from "./lab/socket.js";
+import { JointControls, KINDS } from "./lab/controls.js";
+import { NumbersPanel } from "./lab/numbers.js";
+
+const $ = (sel) => document.querySelector(sel);
+
+const lab = {
+  robotId: null,
+  robot: null,
+  session: null,
+  state: null,
+  seq: 0,
+  newestSeq: -1, // newest seq rendered or reported as an error
+  sentAt: new Map(), // seq → performance.now() when sent (for the round-trip display)
+  socket: null,
+  controls: null,
+  numbers: null,
+  partsDef: null,
+  serverError: null, // {seq, detail}
+  inputErrors: new Map(), // "kind:i" → text
+};
+
+window.__robodyn = { session: null, lastSeq: null, lastRender: null, sentSeq: null, lastError: null };
+
+function robotIdFromPath() {
+  const m = location.pathname.match(/\/lab\/([^/]+)\/?$/);
+  return m ? decodeURIComponent(m[1]) : new URLSearchParams(location.search).get("robot");
+}
+
+// ---- messages -------------------------------------------------------------------------------------
+function showServerError(detail) {
+  const el = $("#error-line");
+  if (detail) {
+    el.textContent = t("error.server", { detail });
+    el.hidden = false;
+  } else {
+    el.hidden = true;
+    el.textContent = "";
+  }
+  $("#numbers").classList.toggle("stale", Boolean(detail));
+  $("#stale-note").hidden = !detail;
+}
+
+function showFatal(text) {
+  const el = $("#error-line");
+  el.textContent = text;
+  el.hidden = false;
+  $("#viewer-placeholder").textContent = text;
+  $("#lab").setAttribute("aria-busy", "false");
+}
+
+function renderInputErrors() {
+  const el = $("#input-error");
+  const msgs = [...lab.inputErrors.values()];
+  el.hidden = msgs.length === 0;
+  el.textContent = msgs.join(" ");
+}
+
+function setInputError(key, text) {
+  if (text == null) lab.inputErrors.delete(key);
+  else lab.inputErrors.set(key, text);
+  renderInputErrors();
+}
+
+function showLinkProblems(problems) {
+  const box = $("#link-problems");
+  box.querySelector("ul").replaceChildren(
+    ...problems.map((p) => {
+      const li = document.createElement("li");
+      li.textContent = t(p.key, p.params);
+      return li;
+    }),
+  );
+  box.hidden = problems.length === 0;
+}
+
+function toast(text) {
+  const el = $("#toast");
+  el.textContent = text;
+  el.hidden = false;
+  clearTimeout(toast.timer);
+  toast.timer = setTimeout(() => (el.hidden = true), 2200);
+}
+
+function setConn(status) {
+  const el = $("#conn");
+  el.dataset.state = status;
+  const key = {
+    connecting: "lab.status.connecting",
+    open: "lab.status.open",
+    reconnecting: "lab.status.reconnecting",
+    lost: "lab.status.new_session",
+  }[status];
+  el.querySelector(".txt").dataset.i18n = key;
+  el.querySelector(".txt").textContent = t(key);
+}
+
+// ---- sending and rendering ------------------------------------------------------------------------
+function send() {
+  if (!lab.socket) return;
+  if (lab.controls && lab.controls.invalidFields().length) return; // nothing sensible to send
+  lab.seq += 1;
+  const msg = stateMessage(lab.state, lab.seq);
+  lab.sentAt.set(lab.seq, performance.now());
+  if (lab.sentAt.size > 256) lab.sentAt.delete(lab.sentAt.keys().next().value);
+  window.__robodyn.sentSeq = lab.seq;
+  lab.socket.send(msg);
+  scheduleUrl();
+}
+
+function onMessage(msg) {
+  if (typeof msg.seq === "number" && msg.seq < lab.newestSeq) return; // an older answer: skip it
+  if (msg.type === "dynamics") {
+    lab.numbers.update(msg, lab.state.parts);
+    if (typeof msg.seq === "number") lab.newestSeq = msg.seq;
+    if (lab.serverError && !(lab.serverError.seq > msg.seq)) {
+      lab.serverError = null;
+      showServerError(null);
+    }
+    const sent = lab.sentAt.get(msg.seq);
+    lab.timing = { server: msg.server_ms, rtt: sent === undefined ? null : performance.now() - sent };
+    renderTiming();
+    const hook = window.__robodyn;
+    hook.lastSeq = msg.seq;
+    hook.lastRender = { seq: msg.seq, t: performance.now() };
+  } else if (msg.type === "error") {
+    if (typeof msg.seq === "number") lab.newestSeq = msg.seq;
+    lab.serverError = { seq: msg.seq, detail: msg.detail };
+    window.__robodyn.lastError = { seq: msg.seq, detail: msg.detail, t: performance.now() };
+    showServerError(msg.detail || "error");
+  }
+}
+
+let urlTimer = null;
+function scheduleUrl() {
+  // replaceState at slider rate would be throttled by the browser; 150 ms after the last change is enough
+  clearTimeout(urlTimer);
+  urlTimer = setTimeout(writeUrl, 150);
+}
+
+function writeUrl() {
+  clearTimeout(urlTimer);
+  const path = `/lab/${encodeURIComponent(lab.robotId)}`;
+  history.replaceState(null, "", path + toQuery(lab.state, getLang()) + location.hash);
+}
+
+// ---- sessions -------------------------------------------------------------------------------------
+async function openSession(robotId) {
+  try {
+    return { session: await api("/api/sessions", { method: "POST", body: { robot: robotId } }), robotId };
+  } catch (exc) {
+    // a robot of this browser that the server forgot (restart): send its definition again
+    if (exc instanceof ApiError && exc.status === 404 && findUserRobot(robotId)) {
+      const { id } = await ensureRobot(robotId);
+      return { session: await api("/api/sessions", { method: "POST", body: { robot: id } }), robotId: id };
+    }
+    throw exc;
+  }
+}
+
+function useSession(session, robotId) {
+  lab.session = session;
+  lab.robotId = robotId;
+  window.__robodyn.session = session.session;
+  const iframe = $("#viewer");
+  if (session.viewer) {
+    iframe.src = session.viewer;
+    iframe.addEventListener("load", () => $("#viewer-placeholder").classList.add("gone"), { once: true });
+  } else {
+    $("#viewer-placeholder").textContent = t("lab.viewer_missing");
+  }
+}
+
+async function renewSession() {
+  // the websocket's session is gone: open a new one for the same robot, keep the page's state
+  try {
+    const { session, robotId } = await openSession(lab.robotId);
+    useSession(session, robotId);
+    writeUrl();
+    lab.socket.replace(session.ws);
+  } catch (exc) {
+    if (exc instanceof ApiError && exc.status === 0) lab.socket.retryLater(renewSession);
+    else if (exc instanceof ApiError && exc.status >= 500) lab.socket.retryLater(renewSession);
+    else showFatal(t("error.session", { detail: exc.message }));
+  }
+}
+
+function endSession() {
+  if (!lab.session) return;
+  lab.socket?.close();
+  try {
+    fetch(`/api/sessions/${encodeURIComponent(lab.session.session)}`, { method: "DELETE", keepalive: true });
+  } catch {
+    /* the server ends idle sessions itself */
+  }
+}
+
+// ---- the panel ------------------------------------------------------------------------------------
+function buildPresets() {
+  const box = $("#presets");
+  box.replaceChildren();
+  const add = (labelKeyOrText, title, fn, isKey = true) => {
+    const b = document.createElement("button");
+    b.type = "button";
+    b.className = "chip";
+    if (isKey) b.dataset.i18n = labelKeyOrText;
+    b.textContent = isKey ? t(labelKeyOrText) : labelKeyOrText;
+    if (title) b.dataset.i18nTitle = title;
+    b.addEventListener("click", () => {
+      fn();
+      lab.controls.sync();
+      for (const k of KINDS) lab.robot.joints.forEach((_, i) => setInputError(`${k}:${i}`, null));
+      send();
+    });
+    box.append(b);
+    return b;
+  };
+  const joints = lab.robot.joints;
+  add("lab.preset.zero", "lab.preset.zero_title", () => {
+    lab.state.q = joints.map((j) => clamp(0, ranges(j).q));
+  }).dataset.preset = "zero";
+  for (const [name, q] of Object.entries(lab.robot.poses || {})) {
+    if (name === "zero" || !Array.isArray(q) || q.length !== joints.length) continue; // "zero" has its own button
+    add(name, null, () => (lab.state.q = q.slice()), false).dataset.preset = name;
+  }
+  add("lab.preset.random", "lab.preset.random_title", () => {
+    lab.state.q = joints.map((j) => {
+      const [lo, hi] = ranges(j).q;
+      return lo + Math.random() * (hi - lo);
+    });
+  }).dataset.preset = "random";
+  add("lab.preset.rest", "lab.preset.rest_title", () => {
+    lab.state.qd = joints.map(() => 0);
+    lab.state.qdd = joints.map(() => 0);
+  }).dataset.preset = "rest";
+  applyI18n(box);
+}
+
+function buildUnits() {
+  const sw = $("#units-switch");
+  sw.hidden = !lab.robot.joints.some((j) => j.type !== "prismatic");
+  const sync = () => {
+    for (const b of sw.querySelectorAll("[data-units]")) b.setAttribute("aria-pressed", String(b.dataset.units === lab.state.units));
+  };
+  for (const b of sw.querySelectorAll("[data-units]")) {
+    b.addEventListener("click", () => {
+      lab.state.units = b.dataset.units;
+      sync();
+      lab.controls.sync();
+      writeUrl();
+    });
+  }
+  sync();
+}
+
+function buildModelToggles() {
+  const g = $("#gravity-on");
+  const f = $("#friction-on");
+  g.checked = lab.state.gravity_on;
+  f.checked = lab.state.friction_on;
+  g.addEventListener("change", () => {
+    lab.state.gravity_on = g.checked;
+    send();
+  });
+  f.addEventListener("change", () => {
+    lab.state.friction_on = f.checked;
+    send();
+  });
+  const n = lab.robot.dof;
+  for (const [id, key] of [
+    ["#fN", "fN"],
+    ["#nN", "nN"],
+  ]) {
+    const box = $(id);
+    ["x", "y", "z"].forEach((axis, k) => {
+      const wrap = document.createElement("label");
+      wrap.className = "vec-field";
+      const span = document.createElement("span");
+      span.textContent = axis;
+      const input = document.createElement("input");
+      input.type = "text";
+      input.inputMode = "decimal";
+      input.className = "num-field";
+      input.dataset.field = key;
+      input.dataset.index = String(k);
+      input.value = String(lab.state[key][k]);
+      input.addEventListener("input", () => {
+        const v = parseNumber(input.value);
+        const errKey = `${key}:${k}`;
+        if (!Number.isFinite(v)) {
+          input.classList.add("invalid");
+          setInputError(errKey, t("error.not_number", { field: `${key === "fN" ? "f_N" : "n_N"},${axis}`, value: input.value }));
+          return;
+        }
+        input.classList.remove("invalid");
+        setInputError(errKey, null);
+        lab.state[key][k] = v;
+        send();
+      });
+      wrap.append(span, input);
+      box.append(wrap);
+    });
+  }
+  relabelToolLegend();
+}
+
+function relabelToolLegend() {
+  $("#tool-legend").textContent = t("lab.tool_load", { n: `{${lab.robot.dof}}` });
+}
+
+function buildPartChecks() {
+  const box = $("#part-checks");
+  box.replaceChildren();
+  for (const part of ALL_PARTS) {
+    const label = document.createElement("label");
+    label.className = "part-check";
+    label.style.setProperty("--part", lab.partsDef.colors[part]);
+    const input = document.createElement("input");
+    input.type = "checkbox";
+    input.dataset.partToggle = part;
+    input.checked = lab.state.parts.includes(part);
+    const sw = document.createElement("span");
+    sw.className = "swatch";
+    const text = document.createElement("span");
+    text.dataset.i18n = `part.${part}`;
+    text.textContent = t(`part.${part}`);
+    label.append(input, sw, text);
+    input.addEventListener("change", () => {
+      lab.state.parts = ALL_PARTS.filter((p) => box.querySelector(`[data-part-toggle="${p}"]`).checked);
+      if (lab.numbers.last) lab.numbers.update(lab.numbers.last, lab.state.parts);
+      renderLegend();
+      send();
+    });
+    box.append(label);
+  }
+  for (const [id, key] of [
+    ["#frames-on", "frames"],
+    ["#vectors-on", "vectors"],
+  ]) {
+    const el = $(id);
+    el.checked = lab.state[key];
+    el.addEventListener("change", () => {
+      lab.state[key] = el.checked;
+      send();
+    });
+  }
+}
+
+function renderLegend() {
+  const box = $("#bars-legend");
+  box.replaceChildren(
+    ...lab.state.parts.map((p) => {
+      const s = document.createElement("span");
+      s.className = "legend-item";
+      s.style.setProperty("--part", lab.partsDef.colors[p]);
+      s.innerHTML = `<span class="swatch"></span>`;
+      s.append(document.createTextNode(lab.partsDef.labels?.[getLang()]?.[p] ?? t(`part.${p}`)));
+      return s;
+    }),
+  );
+}
+
+function renderHeader() {
+  const r = lab.robot;
+  $("#robot-name").textContent = r.name;
+  $("#robot-meta").textContent = `${t("start.dof", { n: r.dof })} · ${jointString(r.joints)}`;
+  $("#robot-meta").title = t("joint.types_title");
+  document.title = `${r.name} · RoboDyn Lab`;
+}
+
+function onLangChange() {
+  renderHeader();
+  lab.controls.relabel();
+  lab.numbers.relabel();
+  renderLegend();
+  relabelToolLegend();
+  setConn($("#conn").dataset.state);
+  if (lab.serverError) showServerError(lab.serverError.detail);
+  for (const el of document.querySelectorAll(".num-field.invalid")) el.dispatchEvent(new Event("input"));
+  renderTiming();
+  showLinkProblems(lab.linkProblems || []);
+  writeUrl();
+}
+
+function renderTiming() {
+  if (!lab.timing) return;
+  const { server, rtt } = lab.timing;
+  $("#timing").textContent = t("lab.timing", {
+    server: Number.isFinite(server) ? server.toFixed(1) : "–",
+    rtt: rtt == null ? "–" : rtt.toFixed(0),
+  });
+}
+
+function bindCopyLink() {
+  $("#copy-link").addEventListener("click", async () => {
+    writeUrl();
+    const url = location.href;
+    try {
+      await navigator.clipboard.writeText(url);
+      toast(t("lab.copied"));
+      return;
+    } catch {
+      /* not a secure context (http on the lecture-hall network) or no permission */
+    }
+    const dialog = $("#copy-dialog");
+    const input = $("#copy-url");
+    input.value = url;
+    dialog.hidden = false;
+    input.focus();
+    input.select();
+    try {
+      if (document.execCommand("copy")) toast(t("lab.copied"));
+    } catch {
+      /* the user copies from the field */
+    }
+  });
+  $("#copy-dialog [data-close]").addEventListener("click", () => ($("#copy-dialog").hidden = true));
+  $("#link-problems button").addEventListener("click", () => ($("#link-problems").hidden = true));
+}
+
+// ---- start ----------------------------------------------------------------------------------------
+async function main() {
+  const [, partsDef] = await Promise.all([initI18n(), loadParts()]);
+  lab.partsDef = partsDef;
+  bindLangButtons();
+  bindCopyLink();
+  const requested = robotIdFromPath();
+  if (!requested) {
+    showFatal(t("error.unknown_robot", { id: "" }));
+    return;
+  }
+  let opened;
+  try {
+    opened = await openSession(requested);
+  } catch (exc) {
+    if (exc instanceof ApiError && exc.status === 404) showFatal(t("error.unknown_robot", { id: requested }));
+    else if (exc instanceof ApiError && exc.status === 0) showFatal(t("error.network"));
+    else showFatal(t("error.session", { detail: exc.message }));
+    return;
+  }
+  useSession(opened.session, opened.robotId);
+  let robot = opened.session.robot;
+  if (!robot || !robot.joints || !robot.poses) {
+    robot = { ...(robot || {}), ...(await api(`/api/robots/${encodeURIComponent(lab.robotId)}`)) };
+  }
+  lab.robot = robot;
+
+  const { state, problems } = parseQuery(location.search, robot);
+  lab.state = state;
+  lab.linkProblems = problems;
+  showLinkProblems(problems);
+
+  renderHeader();
+  lab.numbers = new NumbersPanel(
+    { table: $("#tau-table"), bars: $("#bars"), heat: $("#heat"), heatLegend: $("#heat-legend") },
+    robot,
+    partsDef,
+  );
+  lab.controls = new JointControls($("#joints"), robot, lab.state, {
+    onChange: () => send(),
+    onInvalid: (kind, i, text) => {
+      const field = `${t("lab.joint", { i: i + 1 })}, ${t(`lab.kind.${kind}`)}`;
+      setInputError(`${kind}:${i}`, text == null ? null : t("error.not_number", { field, value: text }));
+    },
+  });
+  buildPresets();
+  buildUnits();
+  buildModelToggles();
+  buildPartChecks();
+  renderLegend();
+  applyI18n();
+  window.addEventListener("robodyn:lang", onLangChange);
+
+  lab.socket = new LabSocket(lab.session.ws, { onMessage, onStatus: setConn, onLost: renewSession });
+  lab.socket.connect();
+  send();
+  writeUrl();
+  $("#lab").setAttribute("aria-busy", "false");
+  window.addEventListener("pagehide", (ev) => {
+    if (!ev.persisted) endSession();
+  });
+}
+
+main().catch((exc) => {
+  console.error(exc);
+  showFatal(String(exc.message || exc));
+});
