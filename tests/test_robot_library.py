@@ -86,22 +86,7 @@ def test_named_poses_are_within_joint_limits(rid):
         )
 
 
-@pytest.mark.parametrize(
-    "rid",
-    [
-        pytest.param(
-            rid,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="app/dynamics/dh.py always adds pose 'zero' = 0, but the Stanford arm's boom (q3) "
-                "cannot be shorter than 0.3048 m",
-            ),
-        )
-        if rid == "stanford-arm"
-        else rid
-        for rid in IDS
-    ],
-)
+@pytest.mark.parametrize("rid", IDS)
 def test_every_offered_pose_is_within_joint_limits(rid):
     """Including the 'zero' pose the DH loader adds; the lab starts in a robot's first pose."""
     robot = builtin_robot(rid)

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import asyncio
-
+import anyio
 import orjson
 from anyio import to_thread
 from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
@@ -59,46 +58,50 @@ async def lab_socket(ws: WebSocket, sid: str):
     await ws.accept()
     session.connections += 1
     latest: dict = {}
-    wake = asyncio.Event()
+    wake = anyio.Event()
 
-    async def reader():
-        while True:
-            text = await ws.receive_text()
-            try:
-                if len(text) > MAX_MESSAGE_BYTES:
-                    raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
-                msg = orjson.loads(text)
-                if not isinstance(msg, dict) or msg.get("type") != "state":
-                    raise ValueError("expected a JSON object with type 'state'")
-            except (orjson.JSONDecodeError, ValueError) as exc:
-                await ws.send_text(dumps({"type": "error", "seq": None, "detail": str(exc)}).decode())
-                continue
-            latest["msg"] = msg  # newest wins: an unprocessed older state is overwritten
-            wake.set()
+    async def reader(tg):
+        nonlocal wake
+        try:
+            while True:
+                text = await ws.receive_text()
+                try:
+                    if len(text) > MAX_MESSAGE_BYTES:
+                        raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
+                    msg = orjson.loads(text)
+                    if not isinstance(msg, dict) or msg.get("type") != "state":
+                        raise ValueError("expected a JSON object with type 'state'")
+                except (orjson.JSONDecodeError, ValueError) as exc:
+                    await ws.send_text(dumps({"type": "error", "seq": None, "detail": str(exc)}).decode())
+                    continue
+                latest["msg"] = msg  # newest wins: an unprocessed older state is overwritten
+                wake.set()
+        except WebSocketDisconnect:
+            pass
+        finally:
+            tg.cancel_scope.cancel()
 
     async def worker():
+        nonlocal wake
         while True:
             await wake.wait()
-            wake.clear()
+            wake = anyio.Event()
             msg = latest.pop("msg", None)
             if msg is None:
                 continue
-            reply = await to_thread.run_sync(session.handle_state, msg)
-            await ws.send_text(dumps(reply).decode())
-            if reply["type"] == "dynamics":
+            # the dynamics take ~20 µs: computed right here; the viewer update (~1–2 ms of viser
+            # calls) runs in a worker thread, and only when a viewer is attached
+            reply = session.handle_state(msg)
+            try:
+                await ws.send_text(dumps(reply).decode())
+            except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
+                return
+            if reply["type"] == "dynamics" and session.scene is not None:
                 await to_thread.run_sync(session.render)
 
-    tasks = [asyncio.create_task(reader()), asyncio.create_task(worker())]
     try:
-        done, _ = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        for t in done:
-            exc = t.exception()
-            if exc is not None and not isinstance(exc, WebSocketDisconnect):
-                raise exc
-    except WebSocketDisconnect:
-        pass
+        async with anyio.create_task_group() as tg:
+            tg.start_soon(reader, tg)
+            tg.start_soon(worker)
     finally:
-        for t in tasks:
-            t.cancel()
-        await asyncio.gather(*tasks, return_exceptions=True)
         session.connections -= 1

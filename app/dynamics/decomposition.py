@@ -87,7 +87,7 @@ def mass_matrix(robot: Robot, q: np.ndarray, ws: Workspace | None = None) -> np.
 def tool_torque(robot: Robot, q, f_N, n_N, ws: Workspace | None = None) -> np.ndarray:
     """Jₙᵀ·(f_N, n_N): joint torques that hold a tool load given in frame {n} (N, N·m)."""
     ws = ws or workspace(robot)
-    J = pin.computeFrameJacobian(ws.model, ws.data, q, ws.frame_n, pin.LOCAL)
+    J = pin.computeFrameJacobian(ws.model, ws.data, q, ws.frame_n, pin.LOCAL).reshape(6, robot.dof)
     return J.T @ np.concatenate([np.asarray(f_N, float), np.asarray(n_N, float)])
 
 

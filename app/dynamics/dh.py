@@ -138,12 +138,18 @@ def robot_from_dh(table: Mapping, *, robot_id: str | None = None, motor: bool = 
         dh_rows.append({"joint": jtype, "a": a, "alpha": alpha, "d": d, "theta": theta,
                         "shape": row.get("shape")})
     n = len(joints)
-    poses = {"zero": np.zeros(n)}
+    lo = np.array([j.lower for j in joints])
+    hi = np.array([j.upper for j in joints])
+    poses = {"zero": np.zeros(n)} if np.all((lo <= 0) & (hi >= 0)) else {}
     for key, val in dict(table.get("poses") or {}).items():
         q = np.asarray(val, dtype=float)
         if q.shape != (n,) or not np.all(np.isfinite(q)):
             raise ModelError(f"pose '{key}' must have {n} finite entries")
+        if np.any(q < lo - 1e-9) or np.any(q > hi + 1e-9):
+            raise ModelError(f"pose '{key}' is outside the joint limits")
         poses[str(key)] = q
+    if not poses:
+        poses["middle"] = 0.5 * (lo + hi)
     gravity = _vec3("robot", "gravity", table.get("gravity"), (0.0, 0.0, -9.81))
     desc = table.get("description") or {}
     robot = Robot(
