@@ -31,9 +31,10 @@ tests check τ = Mθ̈ + n + g against the Newton–Euler recursion and pinocchi
 
 Simplification: the derivation runs in the polynomial ring Q[cos θ_i, sin θ_i, …, θ̇, θ̈] modulo
 cos² + sin² = 1 (every DH quantity is a polynomial in these), whose normal form is canonical, so all
-cancellations happen exactly and fast; for display each coefficient of the polynomial in θ̇, θ̈ then
-gets sympy's ``TR10i`` (c_1c_2 − s_1s_2 → c_12). A general ``trigsimp`` is not used: it took ~20 s for a
-spatial 3-joint arm; the ring keeps the first derivation of a 3-joint robot under ~2 s.
+cancellations happen exactly and fast; for display each coefficient of the polynomial in θ̇, θ̈ gets
+its common monomial factor pulled out and, where joints have parallel axes, sympy's ``TR10i``
+(c_1c_2 − s_1s_2 → c_12). A general ``trigsimp`` is not used: with it a spatial 3-joint arm took
+~20–90 s; this way the first derivation of a 3-joint robot (lambdify included) takes ~0.2–0.7 s.
 
 Optional symbolic parameters (``symbolic=True``): non-zero link lengths a_i, constant offsets d_i and
 masses m_i become symbols, as does the magnitude g of gravity (its direction stays the robot's); a
@@ -255,7 +256,9 @@ class _Algebra:
     normal form (each s of degree ≤ 1) is canonical, so cancellations are exact and cheap.
     """
 
-    def __init__(self, gens: list[sp.Symbol], pairs: list[_TrigPair], joint_gens: list[tuple]):
+    def __init__(self, gens: list[sp.Symbol], pairs: list[_TrigPair], joint_gens: list[tuple],
+                 combine_angles: bool):
+        self.combine_angles = combine_angles
         self.ring, *elems = sp.ring(gens, sp.QQ)
         self.elem = dict(zip(gens, elems, strict=True))
         index = {g: k for k, g in enumerate(gens)}
@@ -304,13 +307,25 @@ class _Algebra:
             for r in range(len(A))
         ]
 
+    def _coefficient(self, p) -> sp.Expr:
+        """A coefficient for display: its common monomial factor (e.g. m_2 a_1 a_2 s_2) pulled out
+        in the ring, where it is cheap, and the rest through :func:`_display`."""
+        if len(p) > 1:
+            monom = tuple(min(col) for col in zip(*p.keys(), strict=True))
+            if any(monom):
+                rest = self.ring.from_dict(
+                    {tuple(a - b for a, b in zip(m, monom, strict=True)): c for m, c in p.items()})
+                factor = self.ring.from_dict({monom: self.ring.domain.one}).as_expr().xreplace(self._subs)
+                return factor * _display(rest.as_expr().xreplace(self._subs), self.combine_angles)
+        return _display(p.as_expr().xreplace(self._subs), self.combine_angles)
+
     def to_expr(self, p, group: Sequence[sp.Symbol] = (), *, simplify: bool = True) -> sp.Expr:
         """The sympy expression of p, trig generators replaced by cos/sin of their angles; grouped as
         a polynomial in ``group`` (θ̇, θ̈) whose coefficients are simplified one by one."""
         if not simplify:
             return p.as_expr().xreplace(self._subs)
         if not group:
-            return _display(p.as_expr().xreplace(self._subs))
+            return self._coefficient(p)
         gidx = [self.ring.symbols.index(s) for s in group]
         parts: dict[tuple, dict] = {}
         for m, c in p.items():
@@ -321,19 +336,26 @@ class _Algebra:
             parts.setdefault(key, {})[tuple(rest)] = c
         out = sp.Integer(0)
         for key in sorted(parts, reverse=True):
-            coeff = _display(self.ring.from_dict(parts[key]).as_expr().xreplace(self._subs))
+            coeff = self._coefficient(self.ring.from_dict(parts[key]))
             mono = sp.Mul(*(s**k for s, k in zip(group, key, strict=True)))
             out += coeff * mono
         return out
 
 
-def _display(expr: sp.Expr) -> sp.Expr:
-    """Sums of products back to angle sums (c_1c_2 − s_1s_2 → cos(θ_1 + θ_2), sympy's ``TR10i``)
-    and common factors pulled out. (A full ``trigsimp`` per coefficient costs ~20 s for a spatial
-    3-joint arm; the reduced polynomial form is already canonical, so this is all that is left.)"""
-    if expr.is_number or not expr.has(sp.sin, sp.cos):
-        return sp.factor_terms(expr, clear=False)
-    return sp.factor_terms(TR10i(expr), clear=False)
+#: Coefficients with at most this many terms get ``TR10i`` for display (its cost grows like
+#: terms²); bigger ones stay in the reduced product form, which is already canonical.
+DISPLAY_MAX_TERMS = 24
+
+
+def _display(expr: sp.Expr, combine_angles: bool = True) -> sp.Expr:
+    """With ``combine_angles``, sums of products turned back into angle sums (c_1c_2 − s_1s_2 →
+    cos(θ_1 + θ_2), sympy's ``TR10i``) for coefficients of up to :data:`DISPLAY_MAX_TERMS` terms.
+    Angle sums only arise between joints with parallel axes, so the derivation asks for them only
+    then. (A full ``trigsimp`` per coefficient costs ~20 s for a spatial 3-joint arm; the reduced
+    polynomial form is already canonical, so this is cosmetics.)"""
+    if combine_angles and expr.has(sp.sin, sp.cos) and len(sp.Add.make_args(expr)) <= DISPLAY_MAX_TERMS:
+        return TR10i(expr)
+    return expr
 
 
 def _short_trig(expr: sp.Basic, theta: Sequence[sp.Symbol]) -> sp.Basic:
@@ -471,7 +493,9 @@ def _derive(robot: Robot, gravity: np.ndarray, symbolic: bool) -> LagrangeModel:
     table = _read_table(robot, th, gravity, symbolic)
     trig = [s for p in table.pairs for s in (p.c, p.s)]
     gens = [*trig, *table.prismatic_gens, *table.params, *dth, *ddth]
-    alg = _Algebra(gens, table.pairs, table.joint_gens)
+    # joints i, i+1 with parallel axes (α_i = 0 or π) are where c_i c_j − s_i s_j = c_ij appears
+    parallel = any(abs(math.sin(row["alpha"])) < 1e-12 for row in robot.dh[:-1])
+    alg = _Algebra(gens, table.pairs, table.joint_gens, combine_angles=parallel)
     ring = alg.ring
 
     def el(x):  # a sympy number/symbol expression as a ring element
