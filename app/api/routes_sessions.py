@@ -69,12 +69,12 @@ async def lab_socket(ws: WebSocket, sid: str):
                     if len(text) > MAX_MESSAGE_BYTES:
                         raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
                     msg = orjson.loads(text)
-                    if not isinstance(msg, dict) or msg.get("type") != "state":
-                        raise ValueError("expected a JSON object with type 'state'")
+                    if not isinstance(msg, dict) or msg.get("type") not in ("state", "stepper"):
+                        raise ValueError("expected a JSON object with type 'state' or 'stepper'")
                 except (orjson.JSONDecodeError, ValueError) as exc:
                     await ws.send_text(dumps({"type": "error", "seq": None, "detail": str(exc)}).decode())
                     continue
-                latest["msg"] = msg  # newest wins: an unprocessed older state is overwritten
+                latest[msg["type"]] = msg  # newest wins: an unprocessed older message is overwritten
                 wake.set()
         except WebSocketDisconnect:
             pass
@@ -86,18 +86,21 @@ async def lab_socket(ws: WebSocket, sid: str):
         while True:
             await wake.wait()
             wake = anyio.Event()
-            msg = latest.pop("msg", None)
-            if msg is None:
-                continue
-            # the dynamics take ~20 µs: computed right here; the viewer update (~1–2 ms of viser
-            # calls) runs in a worker thread, and only when a viewer is attached
-            reply = session.handle_state(msg)
-            try:
-                await ws.send_text(dumps(reply).decode())
-            except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
-                return
-            if reply["type"] == "dynamics" and session.scene is not None:
-                await to_thread.run_sync(session.render)
+            for kind in ("state", "stepper"):
+                msg = latest.pop(kind, None)
+                if msg is None:
+                    continue
+                # the dynamics take ~20 µs: computed right here; the viewer update (~1–2 ms of
+                # viser calls) runs in a worker thread, and only when a viewer is attached
+                handle = session.handle_state if kind == "state" else session.handle_stepper
+                reply = handle(msg)
+                try:
+                    await ws.send_text(dumps(reply).decode())
+                except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
+                    return
+                if reply["type"] != "error" and session.scene is not None:
+                    draw = session.render if kind == "state" else session.render_stepper
+                    await to_thread.run_sync(draw)
 
     try:
         async with anyio.create_task_group() as tg:

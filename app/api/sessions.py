@@ -18,6 +18,7 @@ import numpy as np
 from app.dynamics.chain import Robot
 from app.dynamics.decomposition import Workspace
 from app.dynamics.validate import StateError
+from app.viewer.stepper_view import QUANTITY_COLOURS
 
 from . import service
 
@@ -39,6 +40,9 @@ class Session:
         self.last: dict | None = None  # the last good (state, overlays, result)
         self.touched = time.monotonic()
         self.connections = 0
+        self._ne_key: bytes | None = None
+        self._ne: dict | None = None  # cached rnea(equations) of the stepper's state
+        self.stepper: dict | None = None  # {"step": k} while the stepper mode is on
 
     # -- dynamics -------------------------------------------------------------------------------------
     def handle_state(self, msg: dict) -> dict:
@@ -56,6 +60,63 @@ class Session:
                  "server_ms": (time.perf_counter() - t0) * 1e3}
         self.touched = time.monotonic()
         return reply
+
+    # -- Newton–Euler stepper ---------------------------------------------------------------------------
+    def handle_stepper(self, msg: dict) -> dict:
+        """A lab ``stepper`` message: the state plus ``step`` (index into the equations; None = off).
+
+        Replies with the current equation (and the whole list when the state changed) and draws it:
+        the link being computed highlighted, the vector as an arrow at its anchor, the earlier results
+        of the same pass faint."""
+        seq = msg.get("seq")
+        try:
+            state, _ = self._parse(msg)
+            step = msg.get("step")
+            with self.lock:
+                key = b"".join(np.asarray(x, dtype=float).tobytes() for x in (
+                    state.q, state.qd, state.qdd,
+                    np.zeros(3) if state.gravity is None else state.gravity,
+                    np.zeros(3) if state.f_N is None else state.f_N,
+                    np.zeros(3) if state.n_N is None else state.n_N))
+                changed = key != self._ne_key
+                if changed:
+                    self._ne = service.rnea(self.robot, state, equations=True)
+                    self._ne_key = key
+                eqs = self._ne["equations"]
+                if step is None:
+                    self.stepper = None
+                else:
+                    if isinstance(step, bool) or not isinstance(step, int) or not 0 <= step < len(eqs):
+                        raise StateError(f"step must be an integer in [0, {len(eqs) - 1}]")
+                    self.stepper = {"step": step}
+        except StateError as exc:
+            return {"type": "error", "seq": seq, "detail": str(exc)}
+        reply = {"type": "stepper", "seq": seq, "step": step, "count": len(eqs),
+                 "summary": self._ne["summary"], "colours": QUANTITY_COLOURS}
+        if changed or msg.get("full"):
+            reply.update({"equations": eqs, "tau": self._ne["tau"],
+                          "lecture_example": self._ne.get("lecture_example")})
+        self.touched = time.monotonic()
+        return reply
+
+    def render_stepper(self) -> None:
+        """Draw the stepper's current equation in the viewer (or clear it when the stepper is off)."""
+        from app.viewer.stepper_view import draw_step
+
+        with self.lock:
+            scene, client = self.scene, self.client
+            if scene is None or client is None:
+                return
+            try:
+                with client.atomic():
+                    if self.stepper is None or self._ne is None:
+                        scene.clear_vectors()
+                        scene.set_highlight(None)
+                    else:
+                        draw_step(scene, self.robot, self._ne["equations"], self.stepper["step"])
+                client.flush()
+            except Exception:
+                log.exception("stepper drawing failed for session %s", self.sid)
 
     def _parse(self, msg: dict) -> tuple[service.State, dict]:
         tool = msg.get("tool_load")
