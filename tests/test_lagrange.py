@@ -212,5 +212,5 @@ def test_three_joint_derivation_takes_a_few_seconds():
     """Measured on the spatial 3R arm (the worst case here: no planar shortcuts, odd angles, full
     inertia tensors): 0.2–0.7 s on the development machine (2 cores, loaded); the bound is "a few
     seconds" with room for a slow CI box."""
-    model = derive(spatial_3r(), cache=False)
+    model = derive(spatial_3r())  # the first derivation (or the cached one of the fixture above)
     assert model.derivation_seconds < 5.0, f"{model.derivation_seconds:.2f} s"

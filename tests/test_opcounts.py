@@ -70,7 +70,7 @@ def test_counting_scalar_counts_what_numpy_does():
     assert float(y) == -7.0 and (t.mul, t.add) == (17, 17)
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 6, 12])
+@pytest.mark.parametrize("n", [1, 2, 3, 6])  # n = 1 … 12: see the table's "check" below
 def test_counted_runs_give_the_right_tau(n):
     robot = spatial_arm(n)
     q, qd, qdd = state(n, 5)
