@@ -130,6 +130,7 @@ class LagrangeModel:
     tau: sp.Matrix
     derivation_seconds: float
     _numeric: object = field(default=None, repr=False, compare=False)
+    _text: dict = field(default_factory=dict, repr=False, compare=False)  # latex/str, made once
 
     # -- output -------------------------------------------------------------------------------
     def expressions(self) -> dict[str, sp.Basic]:
@@ -150,17 +151,23 @@ class LagrangeModel:
 
     def latex(self, *, short_trig: bool = True) -> dict[str, str]:
         """LaTeX of :meth:`expressions` (θ̇ as ``\\dot{\\theta}_{i}``). ``short_trig`` writes the
-        lecture's shorthand c_i = cos θ_i, s_i = sin θ_i, c_12 = cos(θ_1 + θ_2)."""
-        names = self._latex_names()
-        out = {}
-        for key, expr in self.expressions().items():
-            e = _short_trig(expr, self.theta) if short_trig else expr
-            out[key] = sp.latex(e, symbol_names=names)
-        return out
+        lecture's shorthand c_i = cos θ_i, s_i = sin θ_i, c_12 = cos(θ_1 + θ_2). Made once per model
+        (a spatial 3-joint arm's LaTeX takes about a second)."""
+        key = ("latex", short_trig)
+        if key not in self._text:
+            names = self._latex_names()
+            out = {}
+            for name, expr in self.expressions().items():
+                e = _short_trig(expr, self.theta) if short_trig else expr
+                out[name] = sp.latex(e, symbol_names=names)
+            self._text[key] = out
+        return dict(self._text[key])
 
     def sympy_strings(self) -> dict[str, str]:
         """``str()`` of :meth:`expressions` (parseable by ``sympy.sympify``; names as in the docstring)."""
-        return {k: str(v) for k, v in self.expressions().items()}
+        if "str" not in self._text:
+            self._text["str"] = {k: str(v) for k, v in self.expressions().items()}
+        return dict(self._text["str"])
 
     def _latex_names(self) -> dict[sp.Symbol, str]:
         names = {}
