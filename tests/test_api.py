@@ -293,3 +293,36 @@ def test_rnea_export(client, fmt):
     assert "attachment" in r.headers["content-disposition"]
     assert len(r.text) > 200
     assert client.post("/api/robots/lecture-2link/rnea/export?format=xml", json=b).status_code == 422
+
+
+def test_lagrange_endpoint_equals_dynamics(client):
+    b = {"q": [0.3, -0.4, 0.8], "qd": [0.5, 1.0, -0.2], "qdd": [0.1, 0.2, 0.3]}
+    r = client.post("/api/robots/planar-3r/lagrange", json=b)
+    assert r.status_code == 200, r.text
+    d = r.json()
+    ref = client.post("/api/robots/planar-3r/dynamics", json=b).json()
+    assert_close(d["tau"], np.array(ref["tau"]) - np.array(ref["friction"]), rtol=1e-9)
+    assert_close(d["mass_matrix"], ref["mass_matrix"])
+    assert set(d["latex"]) >= {"e_kin", "e_pot", "M", "n", "g", "tau"}
+
+
+def test_lagrange_refuses_large_robots(client):
+    r = client.post("/api/robots/panda/lagrange", json={"q": [0] * 7, "qd": [0] * 7, "qdd": [0] * 7})
+    assert r.status_code == 422 and r.json()["detail"]
+    r = client.post("/api/robots/lecture-2link/lagrange",
+                    json={"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "gravity": [0, 0, 0]})
+    assert r.status_code == 422
+
+
+def test_opcounts_endpoint(client):
+    r = client.get("/api/opcounts?n_max=6")
+    assert r.status_code == 200
+    rows = r.json()
+    assert [x["n"] for x in rows] == list(range(1, 7))
+    for x in rows:
+        n = x["n"]
+        assert x["lecture"]["newton_euler"] == {"mul": 126 * n - 99, "add": 106 * n - 92}
+        assert x["lecture"]["lagrange"]["mul"] == 32 * n**4 + 86 * n**3 + 171 * n**2 + 53 * n - 128
+        assert x["newton_euler"]["mul"] > 0 and x["lagrange"]["mul"] > 0
+    assert rows[-1]["lagrange"]["mul"] / rows[-1]["newton_euler"]["mul"] > 10
+    assert client.get("/api/opcounts?n_max=99").status_code == 422
