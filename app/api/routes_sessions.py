@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import anyio
 import orjson
 from anyio import to_thread
@@ -15,6 +17,7 @@ from .viewer_host import origin_allowed
 router = APIRouter(prefix="/api/sessions", tags=["sessions"])
 
 MAX_MESSAGE_BYTES = 64_000
+KINDS = ("state", "stepper", "sim")
 
 
 @router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
@@ -69,26 +72,57 @@ async def lab_socket(ws: WebSocket, sid: str):
                     if len(text) > MAX_MESSAGE_BYTES:
                         raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
                     msg = orjson.loads(text)
-                    if not isinstance(msg, dict) or msg.get("type") not in ("state", "stepper"):
-                        raise ValueError("expected a JSON object with type 'state' or 'stepper'")
+                    if not isinstance(msg, dict) or msg.get("type") not in KINDS:
+                        raise ValueError("expected a JSON object with type 'state', 'stepper' or 'sim'")
                 except (orjson.JSONDecodeError, ValueError) as exc:
-                    await ws.send_text(dumps({"type": "error", "seq": None, "detail": str(exc)}).decode())
+                    detail = (f"the message is not valid JSON ({exc})" if isinstance(
+                        exc, orjson.JSONDecodeError) else str(exc))
+                    await ws.send_text(dumps({"type": "error", "seq": None, "detail": detail}).decode())
                     continue
-                latest[msg["type"]] = msg  # newest wins: an unprocessed older message is overwritten
+                if msg["type"] == "sim":  # commands are kept in order, none dropped
+                    latest.setdefault("sim", []).append(msg)
+                else:  # newest state wins: an unprocessed older one is overwritten
+                    latest[msg["type"]] = msg
                 wake.set()
         except WebSocketDisconnect:
             pass
         finally:
             tg.cancel_scope.cancel()
 
+    async def send(reply: dict) -> None:
+        await ws.send_text(dumps(reply).decode())
+
+    async def simulator():
+        """While a simulation plays: advance it with the wall clock, ~30 frames per second."""
+        last = time.perf_counter()
+        while True:
+            await anyio.sleep(1 / 30)
+            now = time.perf_counter()
+            frame = session.advance_sim(now - last)
+            last = now
+            if frame is None:
+                continue
+            try:
+                await send(frame)
+            except (WebSocketDisconnect, RuntimeError):
+                return
+            if session.scene is not None:
+                await to_thread.run_sync(session.render)
+
     async def worker():
         nonlocal wake
         while True:
             await wake.wait()
             wake = anyio.Event()
-            for kind in ("state", "stepper"):
+            for kind in KINDS:
                 msg = latest.pop(kind, None)
                 if msg is None:
+                    continue
+                if kind == "sim":
+                    for command in msg:
+                        await send(session.handle_sim(command))
+                    if session.scene is not None:
+                        await to_thread.run_sync(session.render)
                     continue
                 # the dynamics take ~20 µs: computed right here; the viewer update (~1–2 ms of
                 # viser calls) runs in a worker thread, and only when a viewer is attached
@@ -106,5 +140,6 @@ async def lab_socket(ws: WebSocket, sid: str):
         async with anyio.create_task_group() as tg:
             tg.start_soon(reader, tg)
             tg.start_soon(worker)
+            tg.start_soon(simulator)
     finally:
         session.connections -= 1

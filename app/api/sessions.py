@@ -43,6 +43,10 @@ class Session:
         self._ne_key: bytes | None = None
         self._ne: dict | None = None  # cached rnea(equations) of the stepper's state
         self.stepper: dict | None = None  # {"step": k} while the stepper mode is on
+        self.sim = None  # app.dynamics.simulate.Simulation while the simulation mode is on
+        self.sim_playing = False
+        self.sim_speed = 1.0
+        self.sim_options: dict = {}
 
     # -- dynamics -------------------------------------------------------------------------------------
     def handle_state(self, msg: dict) -> dict:
@@ -118,6 +122,101 @@ class Session:
             except Exception:
                 log.exception("stepper drawing failed for session %s", self.sid)
 
+    # -- simulation (the direct problem) ----------------------------------------------------------------
+    def handle_sim(self, msg: dict) -> dict:
+        """A lab ``sim`` message: ``action`` configure | start | pause | reset | stop.
+
+        configure: ``source`` {kind: zero | gravity | pd | computed-torque | constant, params},
+        ``dt`` (s), ``method`` (rk4 | semi-implicit-euler), ``speed`` (× real time), ``q``/``qd``
+        (start state), ``gravity_on``, ``friction_on``."""
+        from app.dynamics.simulate import Simulation, SimulationError, torque_source
+
+        seq, action = msg.get("seq"), msg.get("action")
+        try:
+            with self.lock:
+                if action == "configure" or (action in ("start", "reset") and self.sim is None):
+                    n = self.robot.dof
+                    state = service.parse_state(self.robot, msg.get("q", self._default_q()),
+                                                msg.get("qd", np.zeros(n)), need_qdd=False)
+                    src = msg.get("source") or {"kind": "zero"}
+                    if not isinstance(src, dict):
+                        raise StateError("source must be an object {kind, params}")
+                    params = src.get("params") or {}
+                    if not isinstance(params, dict):
+                        raise StateError("source.params must be an object")
+                    dt = float(msg.get("dt", 1e-3))
+                    if not 1e-5 <= dt <= 0.02:
+                        raise StateError(f"dt = {dt} s is outside [1e-5, 0.02] s")
+                    speed = float(msg.get("speed", 1.0))
+                    if not 0.01 <= speed <= 4.0:
+                        raise StateError(f"speed = {speed} is outside [0.01, 4]")
+                    gravity = None if msg.get("gravity_on", True) else [0.0, 0.0, 0.0]
+                    friction = None if msg.get("friction_on", True) else [0.0] * n
+                    self.sim = Simulation(self.robot, state.q, state.qd, dt=dt,
+                                          method=msg.get("method", "rk4"),
+                                          torque=torque_source(str(src.get("kind")), n, **params),
+                                          gravity=gravity, friction=friction)
+                    self.sim_speed = speed
+                    self.sim_options = {"gravity": gravity, "friction": friction,
+                                        "overlays": self._overlays(msg)}
+                    self.sim_playing = False
+                if action == "start":
+                    self.sim_playing = True
+                elif action == "pause":
+                    self.sim_playing = False
+                elif action == "reset":
+                    self.sim.reset(msg.get("q"), msg.get("qd"))
+                    self.sim_playing = False
+                elif action == "stop":
+                    self.sim, self.sim_playing = None, False
+                    return {"type": "sim", "seq": seq, "playing": False, "stopped": True}
+                elif action != "configure":
+                    raise StateError("action must be configure, start, pause, reset or stop")
+                return {"type": "sim", "seq": seq, "playing": self.sim_playing, **self.sim_frame()}
+        except (StateError, SimulationError, TypeError, ValueError) as exc:
+            self.sim_playing = False
+            return {"type": "error", "seq": seq, "detail": str(exc)}
+
+    def advance_sim(self, wall_seconds: float) -> dict | None:
+        """Advance a playing simulation by ``speed × wall_seconds``; the frame to send (or None)."""
+        from app.dynamics.simulate import SimulationError
+
+        with self.lock:
+            if self.sim is None or not self.sim_playing:
+                return None
+            try:
+                self.sim.advance(min(wall_seconds, 0.1) * self.sim_speed)
+                return {"type": "sim_frame", "playing": True, **self.sim_frame()}
+            except (SimulationError, FloatingPointError, ValueError) as exc:
+                self.sim_playing = False
+                return {"type": "error", "seq": None, "detail": f"simulation stopped: {exc}"}
+
+    def sim_frame(self) -> dict:
+        """Time, state, the torque parts and the energies of the simulation, and the view updated."""
+        st = self.sim.state
+        opts = self.sim_options
+        parts = service.dynamics(self.robot, service.State(
+            st.q, st.qd, st.qdd, opts.get("gravity"), opts.get("friction")), self.ws)
+        if not (np.all(np.isfinite(st.q)) and np.all(np.isfinite(st.qd))):
+            raise ValueError("the state is no longer finite (step too large?)")
+        e = self.sim.energies()
+        self.last = {"state": service.State(st.q, st.qd, st.qdd), "overlays": opts["overlays"],
+                     "result": parts}
+        return {"t": st.t, "q": st.q, "qd": st.qd, "qdd": st.qdd, "tau_applied": st.tau,
+                "parts": {k: parts[k] for k in ("inertial", "coriolis", "gravity", "friction")},
+                "energies": {"kinetic": e.kinetic, "potential": e.potential, "total": e.total,
+                             "friction_loss": e.friction_loss, "work_in": e.work_in}}
+
+    def _overlays(self, msg: dict) -> dict:
+        ov = msg.get("overlays") or {}
+        if not isinstance(ov, dict):
+            raise StateError("overlays must be an object")
+        parts = ov.get("parts", list(ALL_PARTS[:5]))
+        if not isinstance(parts, list) or not all(p in ALL_PARTS for p in parts):
+            raise StateError(f"overlays.parts must be a list drawn from {list(ALL_PARTS)}")
+        return {"parts": parts, "frames": bool(ov.get("frames", False)),
+                "vectors": bool(ov.get("vectors", False))}
+
     def _parse(self, msg: dict) -> tuple[service.State, dict]:
         tool = msg.get("tool_load")
         if tool is not None and not isinstance(tool, dict):
@@ -128,15 +227,7 @@ class Session:
             self.robot, msg.get("q"), msg.get("qd"), msg.get("qdd"),
             gravity=gravity, friction=friction, tool_load=tool,
         )
-        ov = msg.get("overlays") or {}
-        if not isinstance(ov, dict):
-            raise StateError("overlays must be an object")
-        parts = ov.get("parts", list(ALL_PARTS[:5]))
-        if not isinstance(parts, list) or not all(p in ALL_PARTS for p in parts):
-            raise StateError(f"overlays.parts must be a list drawn from {list(ALL_PARTS)}")
-        overlays = {"parts": parts, "frames": bool(ov.get("frames", False)),
-                    "vectors": bool(ov.get("vectors", False))}
-        return state, overlays
+        return state, self._overlays(msg)
 
     # -- viewer ---------------------------------------------------------------------------------------
     def attach(self, client) -> None:
