@@ -32,7 +32,8 @@ const lab = {
   inputErrors: new Map(), // "kind:i" → text
 };
 
-window.__robodyn = { session: null, lastSeq: null, lastRender: null, sentSeq: null, lastError: null };
+// test and bench hooks (LAB_PROTOCOL.md "Hooks for tests"); sentSeq, lastSent, lastError are extras
+window.__robodyn = { session: null, lastSeq: null, lastRender: null, sentSeq: null, lastSent: null, lastError: null };
 
 function robotIdFromPath() {
   const m = location.pathname.match(/\/lab\/([^/]+)\/?$/);
@@ -116,6 +117,7 @@ function send() {
   lab.sentAt.set(lab.seq, performance.now());
   if (lab.sentAt.size > 256) lab.sentAt.delete(lab.sentAt.keys().next().value);
   window.__robodyn.sentSeq = lab.seq;
+  window.__robodyn.lastSent = msg;
   lab.socket.send(msg);
   scheduleUrl();
 }

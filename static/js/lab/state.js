@@ -111,17 +111,17 @@ export function toQuery(state, lang) {
   return "?" + p.map(([k, v]) => `${k}=${encodeURIComponent(v).replace(/%2C/g, ",")}`).join("&");
 }
 
-/** The lab websocket's `state` message (LAB_PROTOCOL.md). */
+/** The lab websocket's `state` message (LAB_PROTOCOL.md): a snapshot, later edits do not change it. */
 export function stateMessage(state, seq) {
   return {
     type: "state",
     seq,
-    q: state.q,
-    qd: state.qd,
-    qdd: state.qdd,
+    q: state.q.slice(),
+    qd: state.qd.slice(),
+    qdd: state.qdd.slice(),
     gravity_on: state.gravity_on,
     friction_on: state.friction_on,
-    tool_load: { force: state.fN, moment: state.nN },
-    overlays: { parts: state.parts, frames: state.frames, vectors: state.vectors },
+    tool_load: { force: state.fN.slice(), moment: state.nN.slice() },
+    overlays: { parts: state.parts.slice(), frames: state.frames, vectors: state.vectors },
   };
 }

@@ -1,0 +1,262 @@
+"""The live lab in a real browser against the real server (docs/LAB_PROTOCOL.md)."""
+
+from __future__ import annotations
+
+import math
+import re
+from urllib.parse import parse_qs, urlsplit
+
+import pytest
+
+from .helpers import (
+    PARTS,
+    assert_numbers_match,
+    numbers,
+    open_lab,
+    request_for,
+    settled,
+    slider,
+)
+
+pytestmark = pytest.mark.browser
+
+
+def api_dynamics(api, robot_id: str, sent: dict) -> dict:
+    status, body = api("POST", f"/api/robots/{robot_id}/dynamics", request_for(sent))
+    assert status == 200, body
+    return body
+
+
+@pytest.mark.parametrize("robot_id", ["lecture-2link", "panda"])
+def test_sliders_drive_the_numbers(page, api, shot, robot_id):
+    open_lab(page, f"/lab/{robot_id}")
+    hook = settled(page)
+    first = hook["lastSent"]
+    assert hook["session"], "window.__robodyn.session is set"
+    assert_numbers_match(numbers(page), api_dynamics(api, robot_id, first))
+    before = numbers(page)
+
+    # q of joint 2 (index 1): a real drag with the mouse, so real `input` events fire
+    box = slider(page, "q", 1).bounding_box()
+    page.mouse.move(box["x"] + box["width"] * 0.5, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    for k in range(1, 6):
+        page.mouse.move(box["x"] + box["width"] * (0.5 + 0.06 * k), box["y"] + box["height"] / 2, steps=2)
+    page.mouse.up()
+    hook = settled(page)
+    moved = hook["lastSent"]
+    assert moved["seq"] > first["seq"] + 3, "every input event sends a state message"
+    assert moved["q"][1] != first["q"][1]
+    assert moved["q"][1] == pytest.approx(float(slider(page, "q", 1).input_value()))
+    after_q = numbers(page)
+    assert after_q["gravity"] != before["gravity"], "gravity torques follow q"
+    assert_numbers_match(after_q, api_dynamics(api, robot_id, moved))
+
+    # q̈ of joint 1 (index 0): set through the slider's value
+    slider(page, "qdd", 0).fill("3.5")
+    hook = settled(page)
+    sent = hook["lastSent"]
+    assert sent["qdd"][0] == 3.5
+    after_qdd = numbers(page)
+    assert [v for v, _ in after_qdd["inertial"]] != [v for v, _ in after_q["inertial"]]
+    assert_numbers_match(after_qdd, api_dynamics(api, robot_id, sent))
+    assert hook["lastRender"]["seq"] == sent["seq"] and hook["lastRender"]["t"] > 0
+    assert page.locator("#error-line").is_hidden()
+    assert page.locator("#conn").get_attribute("data-state") == "open"
+
+    # the URL follows the sliders (history.replaceState, debounced)
+    page.wait_for_function(
+        "s => new URLSearchParams(location.search).get('qdd') === s", arg=",".join(map(repr_js, sent["qdd"]))
+    )
+    shot(page, "lab")
+    assert not page.js_errors
+
+
+def repr_js(x: float) -> str:
+    """JavaScript's String(number) for the values used here (integers print without '.0')."""
+    return str(int(x)) if float(x).is_integer() else repr(x)
+
+
+def test_deep_link_restores_state(page, api, shot):
+    q, qd, qdd = [0.3, -0.7], [0.5, -1.0], [2.0, 1.25]
+    link = (
+        "/lab/lecture-2link?q=0.3,-0.7&qd=0.5,-1&qdd=2,1.25&g=1&fr=0&fN=1,0,0&nN=0,0,0.5"
+        "&parts=total,gravity&units=rad&lang=de"
+    )
+    open_lab(page, link)
+    hook = settled(page)
+    sent = hook["lastSent"]
+    assert sent["q"] == q and sent["qd"] == qd and sent["qdd"] == qdd
+    assert sent["gravity_on"] is True and sent["friction_on"] is False
+    assert sent["tool_load"] == {"force": [1, 0, 0], "moment": [0, 0, 0.5]}
+    assert sent["overlays"]["parts"] == ["total", "gravity"]
+    for kind, values in (("q", q), ("qd", qd), ("qdd", qdd)):
+        for i, v in enumerate(values):
+            assert float(
+                page.locator(f'input[data-kind="{kind}"][data-joint="{i}"]').input_value()
+            ) == pytest.approx(v)
+    # units=rad: the fields show radians
+    assert page.locator('input[data-field="q"][data-joint="1"]').input_value() == "-0.7"
+    assert page.locator(".slider-row.kind-q .unit").first.inner_text() == "rad"
+    assert page.locator('[data-units="rad"]').get_attribute("aria-pressed") == "true"
+    # parts: only total and gravity ticked, and only their bars drawn
+    ticked = page.eval_on_selector_all(
+        "[data-part-toggle]", "els => els.filter(e => e.checked).map(e => e.dataset.partToggle)"
+    )
+    assert ticked == ["total", "gravity"]
+    bars = set(page.eval_on_selector_all("#bars [data-bar]", "els => els.map(e => e.dataset.bar)"))
+    assert bars == {"total", "gravity"}
+    assert not page.locator("#friction-on").is_checked()
+    assert page.evaluate("document.documentElement.lang") == "de"
+    assert page.locator(".joint-title").first.inner_text() == "Gelenk 1"
+    assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", sent))
+    # friction off: zero; the URL keeps every key
+    assert all(v == 0 for v, _ in numbers(page)["friction"])
+    page.wait_for_timeout(250)
+    params = parse_qs(urlsplit(page.url).query)
+    assert params["q"] == ["0.3,-0.7"] and params["fr"] == ["0"] and params["units"] == ["rad"]
+    assert params["parts"] == ["total,gravity"] and params["lang"] == ["de"]
+    shot(page, "deep-link")
+    assert not page.js_errors
+
+
+def test_bad_deep_link_values_are_reported(page):
+    open_lab(page, "/lab/lecture-2link?q=1,2,3&qd=a,b")
+    notice = page.locator("#link-problems")
+    assert notice.is_visible()
+    text = notice.inner_text()
+    assert "'q'" in text and "'qd'" in text
+    sent = settled(page)["lastSent"]
+    assert sent["qd"] == [0, 0]  # the default replaced the broken value
+
+
+def test_two_pages_stay_independent(context, api):
+    a = context.new_page()
+    b = context.new_page()
+    open_lab(a, "/lab/lecture-2link")
+    open_lab(b, "/lab/lecture-2link")
+    ha, hb = settled(a), settled(b)
+    assert ha["session"] != hb["session"]
+    b_before = numbers(b)
+    slider(a, "q", 0).fill("1.1")
+    slider(a, "qd", 1).fill("-2")
+    ha = settled(a)
+    assert ha["lastSent"]["q"][0] == 1.1
+    assert_numbers_match(numbers(a), api_dynamics(api, "lecture-2link", ha["lastSent"]))
+    b.wait_for_timeout(150)
+    assert numbers(b) == b_before, "moving page A must not change page B"
+    assert b.evaluate("() => window.__robodyn.lastSent.q") == hb["lastSent"]["q"]
+    slider(b, "qdd", 1).fill("4")
+    hb = settled(b)
+    assert_numbers_match(numbers(b), api_dynamics(api, "lecture-2link", hb["lastSent"]))
+    assert_numbers_match(numbers(a), api_dynamics(api, "lecture-2link", ha["lastSent"]))
+    # the two sessions' viewers are different scenes too
+    assert a.locator("#viewer").get_attribute("src") != b.locator("#viewer").get_attribute("src")
+
+
+def test_bad_values_show_errors(page, shot):
+    open_lab(page, "/lab/lecture-2link?units=rad")
+    settled(page)
+    field = page.locator('input[data-field="q"][data-joint="0"]')
+    # out of the joint's range: the server says why, the page shows it in red
+    field.fill("7")
+    hook = settled(page)
+    assert hook["lastError"]["seq"] == hook["sentSeq"]
+    err = page.locator("#error-line")
+    err.wait_for(state="visible")
+    assert "q[0]" in err.inner_text() and "7" in err.inner_text()
+    assert page.locator("#numbers").evaluate("el => el.classList.contains('stale')")
+    shot(page, "server-error")
+    # not a number: the page says so itself and sends nothing
+    seq = hook["sentSeq"]
+    field.fill("abc")
+    msg = page.locator("#input-error")
+    msg.wait_for(state="visible")
+    assert "abc" in msg.inner_text()
+    assert field.evaluate("el => el.classList.contains('invalid')")
+    assert page.evaluate("() => window.__robodyn.sentSeq") == seq
+    # a valid value clears both messages
+    field.fill("0,5")  # a decimal comma is accepted
+    hook = settled(page)
+    assert hook["lastSent"]["q"][0] == 0.5
+    page.locator("#error-line").wait_for(state="hidden")
+    assert page.locator("#input-error").is_hidden()
+    assert not page.locator("#numbers").evaluate("el => el.classList.contains('stale')")
+
+
+def test_language_switch_in_the_lab(page):
+    open_lab(page, "/lab/lecture-2link?lang=en")
+    assert page.locator(".joint-title").first.inner_text() == "Joint 1"
+    assert page.locator("#numbers-title").inner_text() == "Joint torques and forces"
+    page.click('[data-lang-button="de"]')
+    page.wait_for_function("() => document.documentElement.lang === 'de'")
+    assert page.locator(".joint-title").first.inner_text() == "Gelenk 1"
+    assert page.locator("#numbers-title").inner_text() == "Stellkräfte und -momente"
+    assert page.locator("#mm-title").inner_text() == "Massenträgheitsmatrix M(θ)"
+    assert "Trägheit" in page.locator('th[data-head="inertial"]').inner_text()
+    assert page.locator("#tool-legend").inner_text().startswith("Werkzeuglast")
+    assert page.evaluate("localStorage.getItem('robodyn.lang')") == "de"
+    page.wait_for_function("() => new URLSearchParams(location.search).get('lang') === 'de'")
+
+
+def test_presets_and_units(page, api):
+    open_lab(page, "/lab/lecture-2link")
+    settled(page)
+    page.click('[data-preset="elbow"]')
+    sent = settled(page)["lastSent"]
+    assert sent["q"] == [math.pi / 4, math.pi / 2]
+    assert page.locator('input[data-field="q"][data-joint="1"]').input_value() == "90"
+    page.click('[data-units="rad"]')
+    assert page.locator('input[data-field="q"][data-joint="1"]').input_value() == "1.5708"
+    page.click('[data-preset="random"]')
+    sent = settled(page)["lastSent"]
+    assert all(-math.pi <= v <= math.pi for v in sent["q"])
+    assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", sent))
+    page.click("label:has(#gravity-on)")
+    sent = settled(page)["lastSent"]
+    assert sent["gravity_on"] is False
+    assert all(v == 0 for v, _ in numbers(page)["gravity"])
+
+
+def test_every_part_has_cells(page):
+    open_lab(page, "/lab/panda")
+    settled(page)
+    shown = numbers(page)
+    for part in PARTS:
+        assert len(shown[part]) == 7
+    assert len(shown["mass_matrix"]) == 7 and all(len(r) == 7 for r in shown["mass_matrix"])
+    # M is symmetric and its diagonal positive
+    M = shown["mass_matrix"]
+    assert all(M[i][i] > 0 for i in range(7))
+    assert all(M[i][j] == pytest.approx(M[j][i], rel=1e-12, abs=1e-15) for i in range(7) for j in range(7))
+
+
+def test_reconnects_when_the_socket_drops(page, api):
+    sockets = []
+
+    def through(ws):
+        ws.connect_to_server()
+        sockets.append(ws)
+
+    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws$"), through)
+    open_lab(page, "/lab/lecture-2link")
+    first = settled(page)
+    assert len(sockets) == 1
+    # the connection drops (Wi-Fi): the page reconnects to the same session and carries on
+    sockets[0].close(code=1001)
+    page.wait_for_function("() => document.querySelector('#conn').dataset.state === 'open'")
+    slider(page, "q", 0).fill("0.25")
+    hook = settled(page)
+    assert len(sockets) == 2 and hook["session"] == first["session"]
+    assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
+    # the session is gone (server restarted): the page opens a new one and keeps its state
+    assert api("DELETE", f"/api/sessions/{hook['session']}")[0] in (200, 204)
+    sockets[1].close(code=1001)
+    page.wait_for_function("s => window.__robodyn.session !== s", arg=hook["session"], timeout=15_000)
+    page.wait_for_function("() => document.querySelector('#conn').dataset.state === 'open'")
+    slider(page, "qd", 1).fill("1.5")
+    hook = settled(page)
+    assert hook["lastSent"]["q"][0] == 0.25, "the state survives the new session"
+    assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
+    assert page.locator("#viewer").get_attribute("src") == f"/viser/s/{hook['session']}/"
+    assert page.locator("#error-line").is_hidden()
