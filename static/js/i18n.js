@@ -50,8 +50,9 @@ export function getLang() {
   return current;
 }
 
-/** The string for `key` with `{name}` placeholders filled from `params`. */
+/** The string for `key` with `{name}` placeholders filled from `params` (`key_one` when params.n is 1). */
 export function t(key, params = {}) {
+  if (params.n === 1 && (dicts[current]?.[`${key}_one`] ?? dicts.en?.[`${key}_one`]) !== undefined) key = `${key}_one`;
   let s = dicts[current]?.[key] ?? dicts.en?.[key];
   if (s === undefined) {
     console.warn(`i18n: missing key ${key}`);

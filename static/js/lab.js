@@ -55,11 +55,17 @@ function showServerError(detail) {
 }
 
 function showFatal(text) {
-  const el = $("#error-line");
-  el.textContent = text;
-  el.hidden = false;
-  $("#viewer-placeholder").textContent = text;
+  // nothing to show without a session: replace the lab by the message and a way back
+  $("#error-line").hidden = true;
+  document.querySelector(".robot-title").hidden = true;
+  document.querySelector(".crumb").hidden = true;
+  $("#fatal-text").textContent = text;
+  $("#fatal").hidden = false;
+  $("#lab").hidden = true;
+  $("#conn").hidden = true;
+  $("#copy-link").hidden = true;
   $("#lab").setAttribute("aria-busy", "false");
+  lab.socket?.close();
 }
 
 function renderInputErrors() {
@@ -155,7 +161,7 @@ function scheduleUrl() {
 function writeUrl() {
   clearTimeout(urlTimer);
   const path = `/lab/${encodeURIComponent(lab.robotId)}`;
-  history.replaceState(null, "", path + toQuery(lab.state, getLang()) + location.hash);
+  history.replaceState(null, "", path + toQuery(lab.state, getLang(), location.search) + location.hash);
 }
 
 // ---- sessions -------------------------------------------------------------------------------------

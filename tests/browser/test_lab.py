@@ -81,7 +81,7 @@ def test_deep_link_restores_state(page, api, shot):
     q, qd, qdd = [0.3, -0.7], [0.5, -1.0], [2.0, 1.25]
     link = (
         "/lab/lecture-2link?q=0.3,-0.7&qd=0.5,-1&qdd=2,1.25&g=1&fr=0&fN=1,0,0&nN=0,0,0.5"
-        "&parts=total,gravity&units=rad&lang=de"
+        "&parts=total,gravity&units=rad&lang=de&mode=ne&step=forward.vd.1"
     )
     open_lab(page, link)
     hook = settled(page)
@@ -116,6 +116,12 @@ def test_deep_link_restores_state(page, api, shot):
     params = parse_qs(urlsplit(page.url).query)
     assert params["q"] == ["0.3,-0.7"] and params["fr"] == ["0"] and params["units"] == ["rad"]
     assert params["parts"] == ["total,gravity"] and params["lang"] == ["de"]
+    assert params["mode"] == ["ne"] and params["step"] == ["forward.vd.1"], "other modes' keys survive"
+    # "copy link" puts exactly this URL on the clipboard
+    page.context.grant_permissions(["clipboard-read", "clipboard-write"])
+    page.click("#copy-link")
+    page.locator("#toast").wait_for(state="visible")
+    assert page.evaluate("navigator.clipboard.readText()") == page.url
     shot(page, "deep-link")
     assert not page.js_errors
 
@@ -260,3 +266,11 @@ def test_reconnects_when_the_socket_drops(page, api):
     assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
     assert page.locator("#viewer").get_attribute("src") == f"/viser/s/{hook['session']}/"
     assert page.locator("#error-line").is_hidden()
+
+
+def test_unknown_robot_says_so(page):
+    page.goto("/lab/no-such-robot?lang=en")
+    page.locator("#fatal").wait_for(state="visible")
+    assert "no-such-robot" in page.locator("#fatal-text").inner_text()
+    assert page.locator("#lab").is_hidden()
+    assert not page.js_errors

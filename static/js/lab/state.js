@@ -93,8 +93,13 @@ export function parseQuery(search, robot) {
 
 const num = (v) => String(v); // shortest round-trip representation of a double
 
-/** The query string for `state` (all keys, so a copied link is complete). */
-export function toQuery(state, lang) {
+export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units", "lang"];
+
+/**
+ * The query string for `state` (all keys, so a copied link is complete). Keys of other lab modes
+ * in `keep` (e.g. mode=ne&step=… of the Newton–Euler stepper) are carried along unchanged.
+ */
+export function toQuery(state, lang, keep = "") {
   const p = [
     ["q", state.q.map(num).join(",")],
     ["qd", state.qd.map(num).join(",")],
@@ -107,8 +112,11 @@ export function toQuery(state, lang) {
     ["units", state.units],
     ["lang", lang],
   ];
+  const other = new URLSearchParams(keep);
+  for (const key of STATE_KEYS) other.delete(key);
+  for (const [k, v] of other) p.push([k, v]);
   // commas stay readable (URLSearchParams would write %2C)
-  return "?" + p.map(([k, v]) => `${k}=${encodeURIComponent(v).replace(/%2C/g, ",")}`).join("&");
+  return "?" + p.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v).replace(/%2C/g, ",")}`).join("&");
 }
 
 /** The lab websocket's `state` message (LAB_PROTOCOL.md): a snapshot, later edits do not change it. */
