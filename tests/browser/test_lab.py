@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from urllib.parse import parse_qs, urlsplit
@@ -274,3 +275,37 @@ def test_unknown_robot_says_so(page):
     assert "no-such-robot" in page.locator("#fatal-text").inner_text()
     assert page.locator("#lab").is_hidden()
     assert not page.js_errors
+
+
+def test_older_answers_never_overwrite_newer_ones(page, api):
+    """Latest value wins on the client too: an answer that arrives after a newer one is skipped."""
+    hold = {"on": False, "msg": None}
+
+    def through(ws):
+        server = ws.connect_to_server()
+
+        def to_page(message):
+            if hold["on"] and hold["msg"] is None and json.loads(message).get("type") == "dynamics":
+                hold["msg"] = message  # delay this answer
+                return
+            ws.send(message)
+
+        server.on_message(to_page)
+        hold["ws"] = ws
+
+    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws$"), through)
+    open_lab(page, "/lab/lecture-2link")
+    settled(page)
+    hold["on"] = True
+    slider(page, "q", 0).fill("0.5")
+    page.wait_for_function("() => window.__robodyn.sentSeq > window.__robodyn.lastRender.seq")
+    page.wait_for_timeout(100)
+    slider(page, "q", 0).fill("0.9")
+    hook = settled(page)
+    assert hold["msg"] is not None and json.loads(hold["msg"])["seq"] < hook["lastRender"]["seq"]
+    newest = numbers(page)
+    hold["ws"].send(hold["msg"])  # the old answer arrives late
+    page.wait_for_timeout(300)
+    assert page.evaluate("() => window.__robodyn.lastRender.seq") == hook["lastRender"]["seq"]
+    assert numbers(page) == newest
+    assert_numbers_match(newest, api_dynamics(api, "lecture-2link", hook["lastSent"]))
