@@ -15,7 +15,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
-from . import routes_methods, routes_robots, routes_sessions
+from . import routes_lessons, routes_methods, routes_robots, routes_sessions
 from .registry import RobotRegistry, UnknownRobot
 from .sessions import SessionManager
 from .settings import Settings
@@ -133,6 +133,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(routes_robots.router)
     app.include_router(routes_sessions.router)
     app.include_router(routes_methods.router)
+    app.include_router(routes_lessons.router)
     app.include_router(make_router(host, settings.allowed_origins))
 
     @app.get("/", include_in_schema=False)

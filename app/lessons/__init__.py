@@ -1,0 +1,13 @@
+"""Lessons and exercises that follow the lecture (content in ``lessons/``, pages in ``static/lessons/``).
+
+* :mod:`.content` loads the lesson folders (TOML + Markdown, German and English),
+* :mod:`.markdown` and :mod:`.placeholders` turn a body into HTML, filling ``{{…}}`` placeholders with
+  numbers from :mod:`app.dynamics` at render time,
+* :mod:`.exercises` and :mod:`.generators` make seeded exercise instances and check answers on the
+  server, :mod:`.units` parses numbers with units,
+* :mod:`.widgets` computes what the interactive figures show,
+* :mod:`.check_runner` runs a student's programming exercise in a subprocess (see :mod:`app.check`).
+
+This package is kept light to import (no :mod:`app.dynamics` at import time), so that the subprocess
+runner starts fast.
+"""
