@@ -146,7 +146,17 @@ function renderLessons() {
       const li = document.createElement("li");
       const a = document.createElement("a");
       a.href = `/lessons/${encodeURIComponent(l.id)}?lang=${lang}`;
-      a.textContent = (l.title && (l.title[lang] || l.title.en)) || l.id;
+      const title = document.createElement("span");
+      title.className = "lesson-title";
+      title.textContent = (l.title && (l.title[lang] || l.title.en)) || l.id;
+      a.append(title);
+      const teaser = l.teaser && (l.teaser[lang] || l.teaser.en);
+      if (teaser) {
+        const p = document.createElement("span");
+        p.className = "lesson-teaser";
+        p.textContent = teaser;
+        a.append(p);
+      }
       li.append(a);
       return li;
     }),
