@@ -34,6 +34,7 @@ def open_lab(page, path: str) -> None:
     page.wait_for_function(
         "() => window.__robodyn && (window.__robodyn.lastRender || window.__robodyn.lastError)",
         timeout=20_000,
+        polling=50,
     )
 
 
@@ -44,6 +45,7 @@ def settled(page, timeout: float = 10_000) -> dict:
                    return (h.lastRender && h.lastRender.seq >= h.sentSeq)
                        || (h.lastError && h.lastError.seq >= h.sentSeq); }""",
         timeout=timeout,
+        polling=20,  # not requestAnimationFrame: frames are slow while the software-WebGL viewer draws
     )
     return page.evaluate("() => window.__robodyn")
 

@@ -24,6 +24,7 @@ def wait_scene(api, sid: str, check, timeout: float = 20.0) -> dict:
 
 def test_viewer_follows_the_page(viewer_context, api, shot):
     page = viewer_context.new_page()
+    page.set_viewport_size({"width": 1280, "height": 720})  # software WebGL: fewer pixels, faster
     open_lab(page, "/lab/lecture-2link?q=0.4,0.9&parts=total,gravity")
     hook = settled(page)
     sid = hook["session"]
@@ -41,5 +42,5 @@ def test_viewer_follows_the_page(viewer_context, api, shot):
     )
     assert [r["visible"] for r in (scene["parts"]["total"][0], scene["parts"]["gravity"][0])] == [True, True]
     assert scene["parts"]["inertial"][0]["visible"] is False
-    page.wait_for_timeout(1500)  # let viser draw the meshes before the screenshot
+    page.wait_for_timeout(600)  # let viser draw the meshes before the screenshot
     shot(page, "viewer")
