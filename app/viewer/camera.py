@@ -31,14 +31,18 @@ def view_for(robot: Robot, seed: int = 0) -> dict[str, np.ndarray]:
         if normal @ np.array([0.3, -1.0, 0.6]) < 0:
             normal = -normal
         direction = normal + 0.15 * up
-    else:
-        e1 = np.cross(up, [1.0, 0.0, 0.0] if abs(up[0]) < 0.9 else [0.0, 1.0, 0.0])
-        e1 /= np.linalg.norm(e1)
-        e2 = np.cross(up, e1)
-        direction = 1.4 * e2 - 1.0 * e1 + 0.7 * up
+    else:  # from the front (+x of the root frame) and a little to the right, slightly above
+        front = np.array([1.0, 0.0, 0.0]) if abs(up[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
+        front = front - (front @ up) * up
+        front /= np.linalg.norm(front)
+        right = np.cross(up, front)
+        direction = 1.6 * front - 1.1 * right + 0.7 * up
     direction /= np.linalg.norm(direction)
     look_at = 0.5 * (centre + here.mean(axis=0))
-    return {"up": up, "look_at": look_at, "position": look_at + 2.1 * reach * direction}
+    # frame the robot as it stands, with room for the poses it can reach
+    reach_here = max(float(np.linalg.norm(here - look_at, axis=1).max()), 0.2)
+    distance = 2.2 * (0.35 * reach + 0.65 * reach_here)
+    return {"up": up, "look_at": look_at, "position": look_at + distance * direction}
 
 
 def apply_view(client, robot: Robot, timeout: float = 3.0) -> bool:

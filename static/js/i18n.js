@@ -46,6 +46,11 @@ export async function initI18n() {
   return current;
 }
 
+/** Add strings (e.g. a lab mode's own) to the dictionaries: `addStrings({de: {...}, en: {...}})`. */
+export function addStrings(byLang) {
+  for (const [lang, entries] of Object.entries(byLang)) dicts[lang] = { ...(dicts[lang] || {}), ...entries };
+}
+
 export function getLang() {
   return current;
 }

@@ -126,9 +126,112 @@ function send() {
   window.__robodyn.lastSent = msg;
   lab.socket.send(msg);
   scheduleUrl();
+  for (const cb of stateListeners) cb(lab.state);
+}
+
+// ---- modes (Newton–Euler stepper, simulation, Lagrange): modules in static/js/modes/ ---------------
+// A mode module exports `activate(api, panel)` and optionally `deactivate()`; `api` is labApi below.
+const modeHandlers = new Map(); // message type → [callback]
+const stateListeners = new Set();
+const modeModules = new Map();
+let currentMode = "live";
+
+export const labApi = {
+  get robot() { return lab.robot; },
+  get state() { return lab.state; },
+  get session() { return lab.session; },
+  get partsDef() { return lab.partsDef; },
+  get mode() { return currentMode; },
+  /** Send a mode message (its seq is taken from the page's counter). Returns the seq. */
+  send(msg) {
+    lab.seq += 1;
+    lab.socket?.send({ ...msg, seq: lab.seq });
+    return lab.seq;
+  },
+  /** The current state as the fields of a `state` message (q, qd, qdd, gravity_on, …). */
+  stateFields() {
+    const { type, seq, ...fields } = stateMessage(lab.state, 0);
+    return fields;
+  },
+  on(type, cb) {
+    if (!modeHandlers.has(type)) modeHandlers.set(type, []);
+    modeHandlers.get(type).push(cb);
+    return () => modeHandlers.set(type, modeHandlers.get(type).filter((f) => f !== cb));
+  },
+  onStateChange(cb) {
+    stateListeners.add(cb);
+    return () => stateListeners.delete(cb);
+  },
+  /** Show joint values from a mode (e.g. the simulation moving the robot) without sending a state. */
+  showJoints(q, qd) {
+    lab.state.q = [...q];
+    if (qd) lab.state.qd = [...qd];
+    lab.controls?.sync();
+    scheduleUrl();
+  },
+  /** Change the state (e.g. a mode's preset): sliders follow and the new state is sent. */
+  setState(partial) {
+    Object.assign(lab.state, partial);
+    lab.controls?.sync();
+    send();
+  },
+  setMode: (m) => setMode(m),
+  t,
+  toast,
+};
+window.robodynLab = labApi;
+
+async function setMode(mode) {
+  const known = ["live", ...[...document.querySelectorAll("[data-mode-panel]")].map((e) => e.dataset.modePanel)];
+  if (!known.includes(mode)) mode = "live";
+  if (currentMode !== "live" && currentMode !== mode) {
+    try {
+      modeModules.get(currentMode)?.deactivate?.();
+    } catch (exc) {
+      console.error(exc);
+    }
+  }
+  currentMode = mode;
+  for (const b of document.querySelectorAll("#mode-tabs [data-mode]")) {
+    b.setAttribute("aria-selected", String(b.dataset.mode === mode));
+  }
+  for (const p of document.querySelectorAll("[data-mode-panel]")) p.hidden = p.dataset.modePanel !== mode;
+  $("#numbers").hidden = mode !== "live";
+  const params = new URLSearchParams(location.search);
+  if (mode === "live") params.delete("mode");
+  else params.set("mode", mode);
+  if (mode !== "ne") params.delete("step");
+  history.replaceState(null, "", location.pathname + (params.size ? "?" + params.toString() : "") + location.hash);
+  if (mode === "live") {
+    send();
+    return;
+  }
+  const panel = document.querySelector(`[data-mode-panel="${mode}"]`);
+  try {
+    if (!modeModules.has(mode)) {
+      panel.textContent = t("lab.mode.loading");
+      modeModules.set(mode, await import(`/static/js/modes/${mode}.js`));
+      panel.textContent = "";
+    }
+    await modeModules.get(mode).activate(labApi, panel);
+  } catch (exc) {
+    console.error(exc);
+    panel.textContent = t("lab.mode.failed", { detail: String(exc.message || exc) });
+  }
+}
+
+function bindModeTabs() {
+  for (const b of document.querySelectorAll("#mode-tabs [data-mode]")) {
+    b.addEventListener("click", () => setMode(b.dataset.mode));
+  }
 }
 
 function onMessage(msg) {
+  if (msg.type !== "dynamics" && (msg.type !== "error" || msg.seq === null || !lab.sentAt.has(msg.seq))) {
+    // messages of a mode (stepper, sim, sim_frame, their errors) go to that mode's handlers
+    for (const cb of modeHandlers.get(msg.type) || []) cb(msg);
+    if (msg.type !== "error" || msg.seq !== null) return;
+  }
   if (typeof msg.seq === "number" && msg.seq < lab.newestSeq) return; // an older answer: skip it
   if (msg.type === "dynamics") {
     lab.numbers.update(msg, lab.state.parts);
@@ -184,11 +287,21 @@ function useSession(session, robotId) {
   window.__robodyn.session = session.session;
   const iframe = $("#viewer");
   if (session.viewer) {
-    iframe.src = session.viewer;
+    iframe.src = viewerUrl(session.viewer);
     iframe.addEventListener("load", () => $("#viewer-placeholder").classList.add("gone"), { once: true });
   } else {
     $("#viewer-placeholder").textContent = t("lab.viewer_missing");
   }
+}
+
+function viewerUrl(path) {
+  // On this machine, load the 3D viewer from the other loopback name (127.0.0.1 <-> localhost): a
+  // different site gets its own renderer process, so WebGL drawing never blocks this page's sliders
+  // and numbers (software GL took ~400 ms a frame on the same thread, see bench/latency.py).
+  const alt = { "127.0.0.1": "localhost", localhost: "127.0.0.1" }[location.hostname];
+  const params = new URLSearchParams(location.search);
+  if (!alt || params.get("viewer") === "same-origin") return path;
+  return `${location.protocol}//${alt}${location.port ? ":" + location.port : ""}${path}`;
 }
 
 async function renewSession() {
@@ -495,6 +608,9 @@ async function main() {
   lab.socket.connect();
   send();
   writeUrl();
+  bindModeTabs();
+  if (new URLSearchParams(location.search).get("embed") === "1") document.body.classList.add("embed");
+  setMode(new URLSearchParams(location.search).get("mode") || "live");
   $("#lab").setAttribute("aria-busy", "false");
   window.addEventListener("pagehide", (ev) => {
     if (!ev.persisted) endSession();

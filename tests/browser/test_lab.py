@@ -265,7 +265,7 @@ def test_reconnects_when_the_socket_drops(page, api):
     hook = settled(page)
     assert hook["lastSent"]["q"][0] == 0.25, "the state survives the new session"
     assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
-    assert page.locator("#viewer").get_attribute("src") == f"/viser/s/{hook['session']}/"
+    assert page.locator("#viewer").get_attribute("src").endswith(f"/viser/s/{hook['session']}/")
     assert page.locator("#error-line").is_hidden()
 
 
