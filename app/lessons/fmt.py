@@ -78,11 +78,15 @@ def value_text(v, lang: str = "en", digits: int = 4, unit: str = "") -> str:
     return s + ("" if u == "°" else "\u2009") + u
 
 
-def value_tex(v, lang: str = "en", digits: int = 4, unit: str = "") -> str:
-    """A scalar, column vector (pmatrix) or matrix (bmatrix) in LaTeX, with ``\\,\\mathrm{unit}``."""
+def value_tex(v, lang: str = "en", digits: int = 4, unit: str = "", row: bool = False) -> str:
+    """A scalar, column vector (pmatrix; ``row`` = an inline tuple) or matrix (bmatrix) in LaTeX, with
+    ``\\,\\mathrm{unit}``."""
     a = np.asarray(v, dtype=float)
     if a.ndim == 0:
         s = num_tex(float(a), lang, digits)
+    elif a.ndim == 1 and row:
+        sep = r";\ " if lang == "de" else r",\ "
+        s = r"\left(" + sep.join(num_tex(float(x), lang, digits) for x in a) + r"\right)"
     elif a.ndim == 1:
         s = r"\begin{pmatrix}" + r" \\ ".join(num_tex(float(x), lang, digits) for x in a) + r"\end{pmatrix}"
     else:

@@ -319,6 +319,7 @@ def cuboid_entry(inst: Instance, rng, params: dict) -> None:
     if e[0] != e[1]:
         value = -value
     pre = "A" if where == "corner" else "C"
+    inst.vars["answer_ref"] = Quantity(value, "kg·m²")
     f = _field(inst, "answer", rf"{{}}^{pre} i_{{{e}}}", "inertia", value)
     other = (inertia.cuboid_inertia_center if where == "corner" else inertia.cuboid_inertia_corner)(m, w, l, h)
     o = float(other[idx[e[0]], idx[e[1]]]) * (-1 if e[0] != e[1] else 1)
@@ -339,6 +340,7 @@ def steiner_tensor(inst: Instance, rng, params: dict) -> None:
     inst.vars["utu"] = Quantity(float(u @ u), "m")
     inst.vars["uuT"] = Quantity(np.outer(u, u), "")
     I_a = inertia.steiner(I_c, m, u)
+    inst.vars["answer_ref"] = Quantity(I_a, "kg·m²")
     f = _field(inst, "answer", r"{}^A I", "inertia", I_a)
     f.mistakes += [
         Mistake(I_c + m * float(u @ u) * np.eye(3), "mis.outer_missing"),
@@ -449,6 +451,47 @@ def step_label(step: str) -> str:
     return rf"{{}}^{{{i}}}{base}_{{{sub}}}"
 
 
+def _trace_vars(inst: Instance, robot, tr, st: dict) -> None:
+    """The whole trace as exercise values (for prompts that give the inputs of one step).
+
+    Link i = 1 … n (in {i}): omega_i, omegad_i, vd_i, vd_c_i, f_c_i, n_c_i, u_c_i (ⁱu_Ci), I_c_i;
+    frame i = 0 … n-1: R_i = ⁱ_{i+1}R, Rt_i = ⁱ⁺¹_iR, u_i = ⁱu_{i+1}, uc_next_i = ⁱu_C{i+1},
+    fc_in_i / nc_in_i = ⁱf_C{i+1} / ⁱn_C{i+1} (rotated into {i}), w_in_i / wd_in_i = ⁱω_{i+1} / ⁱω̇_{i+1};
+    i = 0 … n: f_i, n_i; tau_k (k = 1 … n); vd0 = ⁰v̇_0."""
+    from app.dynamics.newton_euler import base_acceleration
+
+    names = ("omega", "omegad", "vd", "vd_c", "f_c", "n_c")
+    units = ("rad/s", "rad/s²", "m/s²", "m/s²", "N", "N·m")
+    n = robot.dof
+    for i in range(1, n + 1):
+        for k, (name, unit) in enumerate(zip(names, units, strict=True)):
+            inst.vars[f"{name}_{i}"] = Quantity(tr.forward[i - 1, k].copy(), unit)
+        inst.vars[f"u_c_{i}"] = Quantity(np.asarray(robot.links[i - 1].u_c, dtype=float), "m")
+        inst.vars[f"I_c_{i}"] = Quantity(np.asarray(robot.links[i - 1].I_c, dtype=float), "kg·m²")
+    vd0 = base_acceleration(robot, st["gravity"])
+    inst.vars["vd0"] = Quantity(vd0, "m/s²")
+    for i in range(n):
+        R, u = tr.R[i], tr.u_next[i]
+        e = robot.joints[i].axis
+        w_prev = tr.forward[i - 1, 0] if i else np.zeros(3)
+        wd_prev = tr.forward[i - 1, 1] if i else np.zeros(3)
+        rev = robot.joints[i].type == "revolute"
+        w_in = w_prev + (st["qd"][i] * e if rev else 0.0)
+        wd_in = wd_prev + ((st["qdd"][i] * e + np.cross(w_prev, st["qd"][i] * e)) if rev else 0.0)
+        inst.vars.update({
+            f"R_{i}": Quantity(R.copy(), ""), f"Rt_{i}": Quantity(R.T.copy(), ""), f"u_{i}": Quantity(u.copy(), "m"),
+            f"uc_next_{i}": Quantity(u + R @ robot.links[i].u_c, "m"),
+            f"fc_in_{i}": Quantity(R @ tr.forward[i, 4], "N"), f"nc_in_{i}": Quantity(R @ tr.forward[i, 5], "N·m"),
+            f"w_in_{i}": Quantity(np.asarray(w_in, dtype=float), "rad/s"),
+            f"wd_in_{i}": Quantity(np.asarray(wd_in, dtype=float), "rad/s²"),
+        })
+    for i in range(n + 1):
+        inst.vars[f"f_{i}"] = Quantity(tr.backward[i, 0].copy(), "N")
+        inst.vars[f"n_{i}"] = Quantity(tr.backward[i, 1].copy(), "N·m")
+    for k in range(n):
+        inst.vars[f"tau_{k + 1}"] = Quantity(float(tr.tau[k]), "N" if robot.joints[k].type == "prismatic" else "N·m")
+
+
 @generator
 def ne_steps(inst: Instance, rng, params: dict) -> None:
     """Quantities of the Newton–Euler trace (params: robot, steps = list of stepper step ids in the lecture's
@@ -468,6 +511,7 @@ def ne_steps(inst: Instance, rng, params: dict) -> None:
     flipped = newton_euler(robot, st["q"], st["qd"], st["qdd"], **{**kw, "gravity": -g})
     recs = {f"{r['pass']}.{r['quantity']}.{r['index']}": r
             for r in explain(robot, tr, st["q"], st["qd"], st["qdd"], **kw) if "pass" in r}
+    _trace_vars(inst, robot, tr, st)
     for s in steps:
         value, unit = ne_quantity(tr, robot, s)
         pas, qty, idx = s.split(".")

@@ -10,6 +10,7 @@ Kinds (state keys ``q``, ``qd``, ``qdd`` in SI, or ``qdeg`` in degrees; ``g=0`` 
 
 * ``tau:<robot>:q=…:qd=…:qdd=…[:part=total|inertial|coriolis|gravity|friction|tool][:joint=k]``
 * ``M:<robot>:q=…[:row=i:col=j]`` — the mass matrix M(θ) or one entry
+* ``ekin:<robot>:q=…:qd=…`` — e_kin = ½ θ̇ᵀM(θ)θ̇; ``epot:<robot>:q=…`` — e_pot = −Σ m_i ⁰gᵀ⁰u_Ci (ref. 0)
 * ``ne:<robot>:q=…:qd=…:qdd=…:step=forward.vd.1[:comp=x]`` — one quantity of the Newton–Euler trace
   (the stepper's step ids: ``forward.<omega|omegad|vd|vd_c|f_c|n_c>.<i>``, ``backward.<f|n|tau>.<i>``)
 * ``ne_tex:<robot>:…:step=…[:which=numbers]`` — that step's equation (LaTeX; math only)
@@ -17,15 +18,19 @@ Kinds (state keys ``q``, ``qd``, ``qdd`` in SI, or ``qdeg`` in degrees; ``g=0`` 
   ``lagrange_tex:<robot>:what=M|e_kin|e_pot|g|n|tau[:symbolic=1]`` (math only)
 * ``inertia:cuboid_corner|cuboid_center:m=…:w=…:l=…:h=…[:entry=xx|xy|…][:product=xy|xz|yz]``
 * ``principal:cuboid_corner|cuboid_center:m=…:w=…:l=…:h=…[:k=1|2|3]`` — principal moments, ascending
+* ``euler:m=…:w=…:l=…:h=…:omega=…[:omegad=…][:term=total|inertial|gyro|L]`` — Euler's equation
+  n_C = ᶜI·ω̇ + ω × ᶜI·ω for the lecture's cuboid about its centre (``L`` = ᶜI·ω, kg·m²/s)
 * ``moving:phi=…:omega=…:omegad=…:q=…:v=…:a=…:a0=…[:term=total|relative|coriolis|euler|centripetal|origin]``
   — the lecture's acceleration in a frame B turning about z_A (:func:`.kinematics.moving_frame_terms`)
+* ``geom:<robot>:q=…:link=i:what=u_next|u_c|u_c_in_prev|rotated`` — for link i: ⁱ⁻¹u_i (in {i-1}),
+  ⁱu_Ci (in {i}), ⁱ⁻¹u_Ci = ⁱ⁻¹u_i + ⁱ⁻¹_iR·ⁱu_Ci (in {i-1}) and ⁱ_{i-1}R·ⁱ⁻¹u_Ci (in {i}, the lecture's warning)
 * ``ops:ne_mul|ne_add|lagrange_mul|lagrange_add|ratio_mul|ratio_add:n=…`` — the lecture's operation counts
 * ``param:<robot>:what=a|d|alpha|mass|g:link=k`` — a model parameter
 * ``lab:<robot>:q=…[:mode=ne:step=…]`` — a URL into the lab (for link targets)
 * ``v:<name>`` — an exercise's own (randomised) value
 
 Common options: ``digits=4``, ``unit=`` (display unit, converted), ``nounit=1``, ``comp=x|y|z``,
-``abs=1``, ``neg=1``.
+``abs=1``, ``neg=1``, ``row=1`` (a vector as an inline tuple instead of a column, in math).
 """
 
 from __future__ import annotations
@@ -245,6 +250,25 @@ def _mass_matrix(spec: Spec) -> Quantity:
     return Quantity(float(M[r, c]), unit)
 
 
+def _ekin(spec: Spec) -> Quantity:
+    from app.dynamics.decomposition import mass_matrix
+
+    robot = _robot(spec)
+    st = state(spec, robot)
+    return Quantity(0.5 * float(st["qd"] @ mass_matrix(robot, st["q"]) @ st["qd"]), "J")
+
+
+def _epot(spec: Spec) -> Quantity:
+    from app.dynamics.chain import frame_poses
+
+    robot = _robot(spec)
+    st = state(spec, robot)
+    T = frame_poses(robot, st["q"])
+    e = sum(-lk.mass * float(robot.gravity @ (T[i][:3, :3] @ lk.u_c + T[i][:3, 3]))
+            for i, lk in enumerate(robot.links, start=1))
+    return Quantity(float(e), "J")
+
+
 def _ne(spec: Spec) -> Quantity:
     robot = _robot(spec)
     st = state(spec, robot)
@@ -356,6 +380,22 @@ def _principal(spec: Spec) -> Quantity:
     return Quantity(moments, "kg·m²")
 
 
+def _euler(spec: Spec) -> Quantity:
+    from app.dynamics.inertia import cuboid_inertia_center
+
+    from .kinematics import euler_moment
+
+    I = cuboid_inertia_center(*_cuboid_args(spec))
+    w = spec.vector("omega", 3)
+    wd = spec.vector("omegad", 3, default=np.zeros(3))
+    term = spec.get("term", "total")
+    table = {"total": euler_moment(I, w, wd), "inertial": I @ wd, "gyro": np.cross(w, I @ w),
+             "L": I @ w}
+    if term not in table:
+        raise PlaceholderError(f"{{{{{spec.source}}}}}: term= must be one of {', '.join(table)}")
+    return Quantity(table[term], "" if term == "L" else "N·m")
+
+
 def _moving(spec: Spec) -> Quantity:
     from .kinematics import moving_frame_terms
 
@@ -368,6 +408,21 @@ def _moving(spec: Spec) -> Quantity:
     if term not in terms:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: term= must be one of {', '.join(terms)}")
     return Quantity(terms[term], "m/s²")
+
+
+def _geom(spec: Spec) -> Quantity:
+    from .widgets import geometry
+
+    robot = _robot(spec)
+    st = state(spec, robot)
+    k = int(spec.number("link"))
+    if not 1 <= k <= robot.dof:
+        raise PlaceholderError(f"{{{{{spec.source}}}}}: link={k} but {robot.id} has links 1 … {robot.dof}")
+    what = spec.get("what", "u_next")
+    link = geometry(st["q"], robot.id)["links"][k - 1]
+    if what not in ("u_next", "u_c", "u_c_in_prev", "rotated"):
+        raise PlaceholderError(f"{{{{{spec.source}}}}}: what= must be u_next, u_c, u_c_in_prev or rotated")
+    return Quantity(np.asarray(link[what], dtype=float), "m")
 
 
 def _ops(spec: Spec) -> Quantity:
@@ -445,7 +500,7 @@ def _lab(spec: Spec, lang: str) -> Quantity:
 KINDS = {
     "tau": _tau, "M": _mass_matrix, "ne": _ne, "ne_tex": _ne_tex, "lagrange": _lagrange,
     "lagrange_tex": _lagrange_tex, "inertia": _inertia, "principal": _principal, "moving": _moving,
-    "ops": _ops, "param": _param,
+    "ops": _ops, "param": _param, "geom": _geom, "euler": _euler, "ekin": _ekin, "epot": _epot,
 }
 
 
@@ -528,7 +583,7 @@ def render(source: str, mode: str, *, lang: str = "en",
         return f'<span class="num" data-value="{int(q.value)}">{text}</span>'
     if mode == "math":
         unit = q.unit if (show_unit and "unit" in spec.opts) else ""
-        return fmt.value_tex(q.value, lang, q.digits, unit)
+        return fmt.value_tex(q.value, lang, q.digits, unit, row=spec.get("row") == "1")
     unit = q.unit if show_unit else ""
     text = fmt.value_text(q.value, lang, q.digits, unit)
     data = html.escape(repr(float(q.value)) if np.ndim(q.value) == 0 else

@@ -106,6 +106,17 @@ def render_body(markdown_text: str, lang: str, figures: list[dict] | None = None
             fig_kind = next(iter(args), "")
             rest = {k: v for k, v in args.items() if k != fig_kind}
             return _figure(fig_kind, rest, inner.removeprefix("<p>").removesuffix("</p>"), lang, figures)
+        if kind == "requires":  # ::: requires lagrange — shown only if that dynamics module is there
+            module = next(iter(args), "")
+            if module != "lagrange":
+                raise RenderError(f"'::: requires {module}': only 'lagrange' is known")
+            from .placeholders import lagrange_module
+
+            if lagrange_module() is not None:
+                return inner
+            return (f'<aside class="box box-note pending" data-requires="{module}">'
+                    f'<div class="box-title">{ui.t("box.note", lang)}</div>'
+                    f'<p>{ui.t("page.module_pending", lang, module="app.dynamics." + module)}</p></aside>')
         if kind == "details":
             return (f'<details class="box box-details"><summary>{ui.t("box.details", lang)}</summary>'
                     f"{inner}</details>")

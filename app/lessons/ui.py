@@ -52,6 +52,10 @@ STRINGS: dict[str, dict[str, str]] = {
         "en": "Nine lessons along the lecture Robotermodellierung IV: from what the dynamic model is for, "
               "through Newton–Euler, to Lagrange, each with live figures and exercises.",
     },
+    "page.module_pending": {
+        "de": "Dieser Teil rechnet mit {module}; das Modul entsteht gerade und ist in dieser Installation noch nicht da.",
+        "en": "This part computes with {module}; the module is being written and is not in this installation yet.",
+    },
     "page.not_found": {"de": "Diese Lektion gibt es nicht.", "en": "There is no such lesson."},
     # --- boxes ---
     "box.note": {"de": "Hinweis", "en": "Note"},
