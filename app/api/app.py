@@ -144,6 +144,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     def lab_page(robot_id: str):
         return FileResponse(STATIC / "lab.html")
 
+    @app.get("/compare", include_in_schema=False)
+    def compare_page():
+        return FileResponse(STATIC / "compare.html")
+
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
     return app
