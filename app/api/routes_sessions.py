@@ -18,6 +18,8 @@ router = APIRouter(prefix="/api/sessions", tags=["sessions"])
 
 MAX_MESSAGE_BYTES = 64_000
 KINDS = ("state", "stepper", "sim")
+#: at most ~60 updates of a session's 3D view per second; the numbers are answered at once regardless
+DRAW_INTERVAL = 1 / 60
 
 
 @router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
@@ -92,6 +94,28 @@ async def lab_socket(ws: WebSocket, sid: str):
     async def send(reply: dict) -> None:
         await ws.send_text(dumps(reply).decode())
 
+    draws: dict = {}  # what the 3D view still has to show: {"state": True, "stepper": True}
+    draw_wake = anyio.Event()
+
+    def request_draw(kind: str) -> None:
+        if session.scene is not None:
+            draws[kind] = True
+            draw_wake.set()
+
+    async def drawer():
+        """Updates the 3D view at most every DRAW_INTERVAL s, always with the newest state; the numbers
+        never wait for it (viser calls cost ~1–2 ms of this process's time per update)."""
+        nonlocal draw_wake
+        while True:
+            await draw_wake.wait()
+            draw_wake = anyio.Event()
+            t0 = time.perf_counter()
+            if draws.pop("state", False):
+                await to_thread.run_sync(session.render)
+            if draws.pop("stepper", False):
+                await to_thread.run_sync(session.render_stepper)
+            await anyio.sleep(max(0.0, DRAW_INTERVAL - (time.perf_counter() - t0)))
+
     async def simulator():
         """While a simulation plays: advance it with the wall clock, ~30 frames per second."""
         last = time.perf_counter()
@@ -106,8 +130,7 @@ async def lab_socket(ws: WebSocket, sid: str):
                 await send(frame)
             except (WebSocketDisconnect, RuntimeError):
                 return
-            if session.scene is not None:
-                await to_thread.run_sync(session.render)
+            request_draw("state")
 
     async def worker():
         nonlocal wake
@@ -121,25 +144,23 @@ async def lab_socket(ws: WebSocket, sid: str):
                 if kind == "sim":
                     for command in msg:
                         await send(session.handle_sim(command))
-                    if session.scene is not None:
-                        await to_thread.run_sync(session.render)
+                    request_draw("state")
                     continue
-                # the dynamics take ~20 µs: computed right here; the viewer update (~1–2 ms of
-                # viser calls) runs in a worker thread, and only when a viewer is attached
+                # the dynamics take ~20 µs: computed right here, answered at once
                 handle = session.handle_state if kind == "state" else session.handle_stepper
                 reply = handle(msg)
                 try:
-                    await ws.send_text(dumps(reply).decode())
+                    await send(reply)
                 except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
                     return
-                if reply["type"] != "error" and session.scene is not None:
-                    draw = session.render if kind == "state" else session.render_stepper
-                    await to_thread.run_sync(draw)
+                if reply["type"] != "error":
+                    request_draw(kind)
 
     try:
         async with anyio.create_task_group() as tg:
             tg.start_soon(reader, tg)
             tg.start_soon(worker)
             tg.start_soon(simulator)
+            tg.start_soon(drawer)
     finally:
         session.connections -= 1
