@@ -24,8 +24,15 @@ router = APIRouter(tags=["lessons"])
 Lang = Literal["de", "en"]
 LessonId = Annotated[str, Path(max_length=60, pattern=r"^[a-z0-9-]+$")]
 ExerciseId = Annotated[str, Path(max_length=60, pattern=r"^[a-z0-9-]+$")]
-Seed = Annotated[str, Query(min_length=1, max_length=40, pattern=SEED_RE.pattern,
-                            description="the student's seed (letters, digits, - and _)")]
+Seed = Annotated[
+    str,
+    Query(
+        min_length=1,
+        max_length=40,
+        pattern=SEED_RE.pattern,
+        description="the student's seed (letters, digits, - and _)",
+    ),
+]
 
 
 def _lang(request: Request, lang: str | None) -> str:
@@ -80,54 +87,80 @@ class LessonSummary(BaseModel):
 
 @router.get("/api/lessons", response_model=list[LessonSummary], summary="The lessons, in the lecture's order")
 def list_lessons():
-    return JSON([{"id": x.id, "title": {"de": x.title.de, "en": x.title.en},
-                  "teaser": {"de": x.teaser.de, "en": x.teaser.en}, "order": x.order,
-                  "exercises": [e.id for e in x.exercises]} for x in content.load_lessons()])
+    return JSON(
+        [
+            {
+                "id": x.id,
+                "title": {"de": x.title.de, "en": x.title.en},
+                "teaser": {"de": x.teaser.de, "en": x.teaser.en},
+                "order": x.order,
+                "exercises": [e.id for e in x.exercises],
+            }
+            for x in content.load_lessons()
+        ]
+    )
 
 
 @router.get("/api/lessons/{lesson_id}", summary="One lesson rendered in one language (HTML, figures)")
 def get_lesson(lesson_id: LessonId, lang: Annotated[Lang, Query()] = "en"):
     lesson = _lesson(lesson_id)
     r = render.render_lesson(lesson, lang)
-    return JSON({"id": r.id, "lang": lang, "title": r.title, "teaser": r.teaser, "html": r.html,
-                 "figures": r.figures, "exercises": [e.id for e in lesson.exercises]})
+    return JSON(
+        {
+            "id": r.id,
+            "lang": lang,
+            "title": r.title,
+            "teaser": r.teaser,
+            "html": r.html,
+            "figures": r.figures,
+            "exercises": [e.id for e in lesson.exercises],
+        }
+    )
 
 
-@router.get("/api/lessons/{lesson_id}/exercises",
-            summary="The lesson's exercises drawn from a seed (prompts and fields, no reference values)")
+@router.get(
+    "/api/lessons/{lesson_id}/exercises",
+    summary="The lesson's exercises drawn from a seed (prompts and fields, no reference values)",
+)
 def list_exercises(lesson_id: LessonId, seed: Seed, lang: Annotated[Lang, Query()] = "en"):
     lesson = _lesson(lesson_id)
     return JSON([exercises.public_view(exercises.make_instance(s, seed), lang) for s in lesson.exercises])
 
 
 @router.get("/api/lessons/{lesson_id}/exercises/{exercise_id}", summary="One exercise drawn from a seed")
-def get_exercise(lesson_id: LessonId, exercise_id: ExerciseId, seed: Seed,
-                 lang: Annotated[Lang, Query()] = "en"):
+def get_exercise(
+    lesson_id: LessonId, exercise_id: ExerciseId, seed: Seed, lang: Annotated[Lang, Query()] = "en"
+):
     spec = _spec(_lesson(lesson_id), exercise_id)
     return JSON(exercises.public_view(exercises.make_instance(spec, seed), lang))
 
 
 class CheckRequest(BaseModel):
     seed: str = Field(min_length=1, max_length=40, pattern=SEED_RE.pattern)
-    answer: dict[str, Any] = Field(default_factory=dict,
-                                   description='numeric/vector/matrix/multi: {"<field>": {"value": "1,5" | '
-                                               '[...], "unit": "N·m"}}; choice: {"choice": [ids]}; '
-                                               'ordering: {"order": [ids]}')
+    answer: dict[str, Any] = Field(
+        default_factory=dict,
+        description='numeric/vector/matrix/multi: {"<field>": {"value": "1,5" | '
+        '[...], "unit": "N·m"}}; choice: {"choice": [ids]}; '
+        'ordering: {"order": [ids]}',
+    )
     attempts: int = Field(1, ge=1, le=999, description="wrong attempts so far including this one")
     give_up: bool = False
     lang: Lang = "en"
 
 
-@router.post("/api/lessons/{lesson_id}/exercises/{exercise_id}/check",
-             summary="Check an answer on the server: feedback, hints, and the solution when due")
+@router.post(
+    "/api/lessons/{lesson_id}/exercises/{exercise_id}/check",
+    summary="Check an answer on the server: feedback, hints, and the solution when due",
+)
 def check_exercise(lesson_id: LessonId, exercise_id: ExerciseId, body: CheckRequest):
     spec = _spec(_lesson(lesson_id), exercise_id)
     inst = exercises.make_instance(spec, body.seed)
-    return JSON(exercises.check(inst, body.answer, attempts=body.attempts, give_up=body.give_up,
-                                lang=body.lang))
+    return JSON(
+        exercises.check(inst, body.answer, attempts=body.attempts, give_up=body.give_up, lang=body.lang)
+    )
 
 
-# --- numbers for the interactive figures ---------------------------------------------------------------------
+# --- numbers for the interactive figures ------------------------------------------------------------------
 
 Pos = Annotated[float, Field(ge=0.0, le=1e4)]
 
@@ -141,8 +174,10 @@ class CuboidRequest(BaseModel):
     omegad: list[float] | None = Field(None, min_length=3, max_length=3)
 
 
-@router.post("/api/lessons/widgets/cuboid",
-             summary="The lecture's cuboid: ᴬI (corner), ᶜI (centre), Steiner, principal axes, Euler's n_C")
+@router.post(
+    "/api/lessons/widgets/cuboid",
+    summary="The lecture's cuboid: ᴬI (corner), ᶜI (centre), Steiner, principal axes, Euler's n_C",
+)
 def widget_cuboid(body: CuboidRequest):
     try:
         return JSON(widgets.cuboid(body.m, body.w, body.l, body.h, body.omega, body.omegad))
@@ -167,8 +202,10 @@ def _check_len(body: StateBody):
             raise HTTPException(422, f"{name} is out of range")
 
 
-@router.post("/api/lessons/widgets/geometry",
-             summary="Neighbouring links: ⁱu_{i+1}, ⁱu_Ci and the warning ⁱ⁺¹_iR·ⁱu_C{i+1} ≠ ⁱ⁺¹u_C{i+1}")
+@router.post(
+    "/api/lessons/widgets/geometry",
+    summary="Neighbouring links: ⁱu_{i+1}, ⁱu_Ci and the warning ⁱ⁺¹_iR·ⁱu_C{i+1} ≠ ⁱ⁺¹u_C{i+1}",
+)
 def widget_geometry(body: StateBody):
     _check_len(body)
     return JSON(widgets.geometry(body.q, body.robot))

@@ -7,7 +7,8 @@
 
 ``[macros]`` are text snippets shared by both languages: ``@{name}`` in a body is replaced by the
 macro before rendering (typically a robot state used by several placeholders and figures, so that it
-is written once). Loading checks that every text exists in both languages and that exercise declarations are complete;
+is written once). Loading checks that every text exists in both languages and that exercise declarations
+are complete;
 an error names the file and what is missing. The folder is re-read when a file changes (so authors
 see edits on reload) — the cache key is the files' modification times.
 """
@@ -63,7 +64,7 @@ def _read_md(path: Path) -> tuple[dict, str]:
     for key in ("title", "teaser"):
         if not isinstance(header.get(key), str) or not header[key].strip():
             raise LessonError(f"{path}: the header needs '{key} = \"…\"'")
-    return header, text[m.end():]
+    return header, text[m.end() :]
 
 
 def load_lesson(folder: Path) -> Lesson:
@@ -119,8 +120,10 @@ def load_lessons(root: Path = LESSONS_DIR) -> list[Lesson]:
     hit = _cache.get(root)
     if hit and hit[0] == fp:
         return hit[1]
-    lessons = sorted((load_lesson(d) for d in root.iterdir() if (d / "lesson.toml").is_file()),
-                     key=lambda x: (x.order, x.id))
+    lessons = sorted(
+        (load_lesson(d) for d in root.iterdir() if (d / "lesson.toml").is_file()),
+        key=lambda x: (x.order, x.id),
+    )
     ids = [x.id for x in lessons]
     if len(set(ids)) != len(ids):
         raise LessonError(f"{root}: lesson ids must be unique, got {ids}")

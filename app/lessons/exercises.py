@@ -27,7 +27,8 @@ import numpy as np
 
 from . import fmt, ui
 from .markdown import Renderer
-from .placeholders import Quantity, render as render_placeholder
+from .placeholders import Quantity
+from .placeholders import render as render_placeholder
 from .units import FAMILIES, AnswerError, family_of, to_si, unit_tex, unit_text
 
 KINDS = ("numeric", "vector", "matrix", "multi", "choice", "ordering")
@@ -59,8 +60,13 @@ class Text:
 
     @classmethod
     def of(cls, data, where: str) -> Text:
-        if not isinstance(data, Mapping) or not isinstance(data.get("de"), str) or not isinstance(
-                data.get("en"), str) or not data["de"].strip() or not data["en"].strip():
+        if (
+            not isinstance(data, Mapping)
+            or not isinstance(data.get("de"), str)
+            or not isinstance(data.get("en"), str)
+            or not data["de"].strip()
+            or not data["en"].strip()
+        ):
             raise ExerciseError(f"{where}: needs a German and an English text (de = …, en = …)")
         return cls(data["de"], data["en"])
 
@@ -121,12 +127,21 @@ class ExerciseSpec:
                 raise ExerciseError(f"{where}: unknown unit {unit!r}") from None
         labels = {k: Text.of(v, f"{where}, label {k}") for k, v in (data.get("labels") or {}).items()}
         return cls(
-            lesson=lesson, id=eid, kind=kind, generator=gen, params=dict(data.get("params", {})),
+            lesson=lesson,
+            id=eid,
+            kind=kind,
+            generator=gen,
+            params=dict(data.get("params", {})),
             title=Text.of(data.get("title"), f"{where}, title"),
             prompt=Text.of(data.get("prompt"), f"{where}, prompt"),
-            hints=hints, solution=Text.of(data.get("solution"), f"{where}, solution"),
-            unit=unit, rtol=float(data.get("rtol", 0.01)), atol=float(data.get("atol", 1e-3)),
-            options=options, multiple=bool(data.get("multiple", False)), labels=labels,
+            hints=hints,
+            solution=Text.of(data.get("solution"), f"{where}, solution"),
+            unit=unit,
+            rtol=float(data.get("rtol", 0.01)),
+            atol=float(data.get("atol", 1e-3)),
+            options=options,
+            multiple=bool(data.get("multiple", False)),
+            labels=labels,
         )
 
 
@@ -206,18 +221,27 @@ def public_view(inst: Instance, lang: str) -> dict:
     if spec.kind in ("choice", "ordering"):
         texts = {o.id: o.text.get(lang) for o in spec.options}
         out["multiple"] = spec.multiple or len(inst.correct) > 1 if spec.kind == "choice" else False
-        out["options"] = [{"id": oid, "html": Renderer(
-            lambda s, mode: render_placeholder(s, mode, lang=lang, variables=inst.vars)).inline(texts[oid])}
-            for oid in inst.options]
+        out["options"] = [
+            {
+                "id": oid,
+                "html": Renderer(
+                    lambda s, mode: render_placeholder(s, mode, lang=lang, variables=inst.vars)
+                ).inline(texts[oid]),
+            }
+            for oid in inst.options
+        ]
     else:
-        out["fields"] = [{
-            "key": f.key,
-            "label": f.label_tex,
-            "shape": list(f.shape),
-            "unit": f.unit,
-            "units": [{"id": u, "text": unit_text(u), "tex": unit_tex(u)} for u in FAMILIES[f.family]],
-            "family": f.family,
-        } for f in inst.fields]
+        out["fields"] = [
+            {
+                "key": f.key,
+                "label": f.label_tex,
+                "shape": list(f.shape),
+                "unit": f.unit,
+                "units": [{"id": u, "text": unit_text(u), "tex": unit_tex(u)} for u in FAMILIES[f.family]],
+                "family": f.family,
+            }
+            for f in inst.fields
+        ]
     return out
 
 
@@ -269,8 +293,14 @@ def _field_feedback(f: Field, a: np.ndarray, chosen: str, lang: str) -> tuple[bo
             return False, m.message.get(lang) if isinstance(m.message, Text) else ui.t(m.message, lang)
     units = FAMILIES[f.family]
     for u, fac in units.items():
-        if u != chosen and fac != units[chosen] and np.all(_close(a / units[chosen] * fac, r, f.rtol, f.atol)):
-            return False, ui.t("fb.unit_mismatch", lang, unit=unit_text(u) or "1", chosen=unit_text(chosen) or "1")
+        if (
+            u != chosen
+            and fac != units[chosen]
+            and np.all(_close(a / units[chosen] * fac, r, f.rtol, f.atol))
+        ):
+            return False, ui.t(
+                "fb.unit_mismatch", lang, unit=unit_text(u) or "1", chosen=unit_text(chosen) or "1"
+            )
     if np.any(r) and np.all(_close(-a, r, f.rtol, f.atol)):
         return False, ui.t("fb.sign", lang)
     if r.ndim == 0:
@@ -286,8 +316,17 @@ def check(inst: Instance, answer: Mapping, *, attempts: int, give_up: bool, lang
     """Judge ``answer`` (see the module docstring for its shape) → the feedback record for the page."""
     spec = inst.spec
     attempts = max(1, min(int(attempts), 99))
-    result: dict = {"correct": False, "status": "wrong", "message": "", "fields": {}, "first_wrong": None,
-                    "hints": [], "solution": None, "stepper": None, "reference": None}
+    result: dict = {
+        "correct": False,
+        "status": "wrong",
+        "message": "",
+        "fields": {},
+        "first_wrong": None,
+        "hints": [],
+        "solution": None,
+        "stepper": None,
+        "reference": None,
+    }
     try:
         if spec.kind == "choice":
             correct, message = _check_choice(inst, answer, lang)
@@ -316,8 +355,11 @@ def check(inst: Instance, answer: Mapping, *, attempts: int, give_up: bool, lang
         if inst.stepper is not None and inst.fields:
             step = result["first_wrong"] or next((f.step for f in inst.fields if f.step), None)
             if step:
-                result["stepper"] = {"url": inst.stepper(step), "step": step,
-                                     "label": _step_label(inst, step)}
+                result["stepper"] = {
+                    "url": inst.stepper(step),
+                    "step": step,
+                    "label": _step_label(inst, step),
+                }
     result["message"] = result["message"].strip()
     return result
 
@@ -385,10 +427,14 @@ def solution_html(inst: Instance, lang: str) -> str:
     worked = [f.worked for f in inst.fields if f.worked]
     if worked:
         tex = r" \\[4pt] ".join(worked)
-        parts.append(f'<div class="math-display worked">\\[\\begin{{gathered}}{_esc(tex)}\\end{{gathered}}\\]</div>')
+        parts.append(
+            f'<div class="math-display worked">\\[\\begin{{gathered}}{_esc(tex)}\\end{{gathered}}\\]</div>'
+        )
     if inst.solution_link:
-        parts.append(f'<p><a class="lab-link" href="{_esc(inst.solution_link)}" target="_blank">'
-                     f'{ui.t("page.open_lab", lang)}</a></p>')
+        parts.append(
+            f'<p><a class="lab-link" href="{_esc(inst.solution_link)}" target="_blank">'
+            f"{ui.t('page.open_lab', lang)}</a></p>"
+        )
     return "\n".join(parts)
 
 
@@ -397,15 +443,28 @@ def reference_text(inst: Instance, lang: str) -> list[dict]:
     spec = inst.spec
     if spec.kind in ("choice", "ordering"):
         texts = {o.id: o.text.get(lang) for o in spec.options}
-        return [{"key": c, "html": Renderer(lambda s, m: render_placeholder(s, m, lang=lang,
-                                                                           variables=inst.vars)).inline(texts[c])}
-                for c in inst.correct]
+        return [
+            {
+                "key": c,
+                "html": Renderer(
+                    lambda s, m: render_placeholder(s, m, lang=lang, variables=inst.vars)
+                ).inline(texts[c]),
+            }
+            for c in inst.correct
+        ]
     out = []
     for f in inst.fields:
         fac = FAMILIES[f.family][f.unit]
         val = np.asarray(f.reference, dtype=float) / fac
-        out.append({"key": f.key, "label": f.label_tex, "tex": fmt.value_tex(val, lang, 4, f.unit),
-                    "value": val.tolist(), "unit": f.unit})
+        out.append(
+            {
+                "key": f.key,
+                "label": f.label_tex,
+                "tex": fmt.value_tex(val, lang, 4, f.unit),
+                "value": val.tolist(),
+                "unit": f.unit,
+            }
+        )
     return out
 
 

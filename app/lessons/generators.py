@@ -26,8 +26,16 @@ from .placeholders import Quantity, lab_url, ne_quantity, parse_step
 Generator = Callable[[Instance, np.random.Generator, dict], None]
 GENERATORS: dict[str, Generator] = {}
 
-FAMILY = {"rad/s": "angular_velocity", "rad/s²": "angular_acceleration", "m/s²": "acceleration",
-          "N": "force", "N·m": "torque", "m": "length", "kg·m²": "inertia", "J": "energy"}
+FAMILY = {
+    "rad/s": "angular_velocity",
+    "rad/s²": "angular_acceleration",
+    "m/s²": "acceleration",
+    "N": "force",
+    "N·m": "torque",
+    "m": "length",
+    "kg·m²": "inertia",
+    "J": "energy",
+}
 
 
 def generator(fn: Generator) -> Generator:
@@ -69,11 +77,20 @@ def _state(rng, robot, params: dict) -> dict:
             hi = min(span, np.degrees(j.upper))
             q[k] = np.radians(_grid(rng, np.ceil(lo / 5) * 5, np.floor(hi / 5) * 5, 5))
         else:
-            q[k] = _grid(rng, np.ceil(j.lower / 0.05) * 0.05 + 0.05, np.floor(j.upper / 0.05) * 0.05 - 0.05, 0.05)
+            q[k] = _grid(
+                rng, np.ceil(j.lower / 0.05) * 0.05 + 0.05, np.floor(j.upper / 0.05) * 0.05 - 0.05, 0.05
+            )
     qd = _grid(rng, -2, 2, 0.5, size=n) if params.get("qd", True) else np.zeros(n)
     qdd = _grid(rng, -2, 2, 0.5, size=n) if params.get("qdd", True) else np.zeros(n)
-    st = {"q": q, "qd": qd + 0.0, "qdd": qdd + 0.0, "gravity": None, "friction": None, "f_N": None,
-          "n_N": None}
+    st = {
+        "q": q,
+        "qd": qd + 0.0,
+        "qdd": qdd + 0.0,
+        "gravity": None,
+        "friction": None,
+        "f_N": None,
+        "n_N": None,
+    }
     if params.get("gravity") is False:
         st["gravity"] = np.zeros(3)
     if params.get("tool"):
@@ -103,8 +120,16 @@ def _state_vars(inst: Instance, robot, st: dict) -> None:
 
 
 def _decompose(robot, st):
-    return decompose(robot, st["q"], st["qd"], st["qdd"], gravity=st["gravity"], friction=st["friction"],
-                     f_N=st["f_N"], n_N=st["n_N"])
+    return decompose(
+        robot,
+        st["q"],
+        st["qd"],
+        st["qdd"],
+        gravity=st["gravity"],
+        friction=st["friction"],
+        f_N=st["f_N"],
+        n_N=st["n_N"],
+    )
 
 
 def _joint_unit(robot, k: int) -> tuple[str, str]:
@@ -113,8 +138,16 @@ def _joint_unit(robot, k: int) -> tuple[str, str]:
 
 def _field(inst: Instance, key: str, label: str, family: str, ref, **kw) -> Field:
     spec = inst.spec
-    f = Field(key=key, label_tex=label, family=family, unit=kw.pop("unit", spec.unit or ""), reference=ref,
-              rtol=kw.pop("rtol", spec.rtol), atol=kw.pop("atol", spec.atol), **kw)
+    f = Field(
+        key=key,
+        label_tex=label,
+        family=family,
+        unit=kw.pop("unit", spec.unit or ""),
+        reference=ref,
+        rtol=kw.pop("rtol", spec.rtol),
+        atol=kw.pop("atol", spec.atol),
+        **kw,
+    )
     inst.fields.append(f)
     return f
 
@@ -146,9 +179,13 @@ def tau_part(inst: Instance, rng, params: dict) -> None:
     for name in ("inertial", "coriolis", "gravity", "friction", "tau"):
         inst.vars[f"{name}_{k + 1}"] = Quantity(float(getattr(d, name)[k]), unit)
     inst.vars["M"] = Quantity(d.mass_matrix, "")
-    sym = {"tau": rf"\tau_{{{k + 1}}}", "gravity": rf"g_{{{k + 1}}}(\theta)",
-           "coriolis": rf"n_{{{k + 1}}}(\theta,\dot\theta)", "inertial": rf"(M\ddot\theta)_{{{k + 1}}}",
-           "friction": rf"(R\dot\theta)_{{{k + 1}}}"}[part]
+    sym = {
+        "tau": rf"\tau_{{{k + 1}}}",
+        "gravity": rf"g_{{{k + 1}}}(\theta)",
+        "coriolis": rf"n_{{{k + 1}}}(\theta,\dot\theta)",
+        "inertial": rf"(M\ddot\theta)_{{{k + 1}}}",
+        "friction": rf"(R\dot\theta)_{{{k + 1}}}",
+    }[part]
     _field(inst, "answer", sym, family, float(getattr(d, part)[k]), unit=unit)
     inst.solution_link = lab_url(robot, st)
 
@@ -245,18 +282,30 @@ def moving_point(inst: Instance, rng, params: dict) -> None:
     args = {"phi": phi, "omega": omega, "omegad": omegad, "q_b": q_b, "v_b": v_b, "a_b": a_b, "a_origin": a0}
     t = moving_frame_terms(**args)
     R = rot_z(phi)
-    inst.vars.update({
-        "phi": Quantity(phi, "rad"), "omega": Quantity(omega, "rad/s"), "omegad": Quantity(omegad, "rad/s²"),
-        "qb": Quantity(q_b, "m"), "vb": Quantity(v_b, "m/s"), "ab": Quantity(a_b, "m/s²"),
-        "a0": Quantity(a0, "m/s²"), "R": Quantity(R, ""), "Rq": Quantity(R @ q_b, "m"),
-        "Rv": Quantity(R @ v_b, "m/s"), "omega_vec": Quantity(np.array([0, 0, omega]), "rad/s"),
-        "omegad_vec": Quantity(np.array([0, 0, omegad]), "rad/s²"),
-    })
+    inst.vars.update(
+        {
+            "phi": Quantity(phi, "rad"),
+            "omega": Quantity(omega, "rad/s"),
+            "omegad": Quantity(omegad, "rad/s²"),
+            "qb": Quantity(q_b, "m"),
+            "vb": Quantity(v_b, "m/s"),
+            "ab": Quantity(a_b, "m/s²"),
+            "a0": Quantity(a0, "m/s²"),
+            "R": Quantity(R, ""),
+            "Rq": Quantity(R @ q_b, "m"),
+            "Rv": Quantity(R @ v_b, "m/s"),
+            "omega_vec": Quantity(np.array([0, 0, omega]), "rad/s"),
+            "omegad_vec": Quantity(np.array([0, 0, omegad]), "rad/s²"),
+        }
+    )
     for k, v in t.items():
         inst.vars[f"t_{k}"] = Quantity(v, "m/s²")
     term = params.get("term", "total")
-    label = {"total": r"{}^A\dot{\vec v}_q", "coriolis": r"2\,({}^A\vec\omega_B\times{}^A_BR\,{}^B\vec v_q)",
-             "centripetal": r"{}^A\vec\omega_B\times({}^A\vec\omega_B\times{}^A_BR\,{}^B\vec q)"}[term]
+    label = {
+        "total": r"{}^A\dot{\vec v}_q",
+        "coriolis": r"2\,({}^A\vec\omega_B\times{}^A_BR\,{}^B\vec v_q)",
+        "centripetal": r"{}^A\vec\omega_B\times({}^A\vec\omega_B\times{}^A_BR\,{}^B\vec q)",
+    }[term]
     f = _field(inst, "answer", label, "acceleration", t[term])
     if term == "total":
         if np.any(t["coriolis"]):
@@ -281,8 +330,9 @@ def _cuboid(rng):
 
 
 def _cuboid_vars(inst: Instance, m, w, l, h) -> None:
-    inst.vars.update({"m": Quantity(m, "kg"), "w": Quantity(w, "m"), "l": Quantity(l, "m"),
-                      "h": Quantity(h, "m")})
+    inst.vars.update(
+        {"m": Quantity(m, "kg"), "w": Quantity(w, "m"), "l": Quantity(l, "m"), "h": Quantity(h, "m")}
+    )
     inst.vars["I_corner"] = Quantity(inertia.cuboid_inertia_corner(m, w, l, h), "kg·m²")
     inst.vars["I_center"] = Quantity(inertia.cuboid_inertia_center(m, w, l, h), "kg·m²")
     inst.vars["u_c"] = Quantity(np.array([w, l, h]) / 2, "m")
@@ -321,7 +371,9 @@ def cuboid_entry(inst: Instance, rng, params: dict) -> None:
     pre = "A" if where == "corner" else "C"
     inst.vars["answer_ref"] = Quantity(value, "kg·m²")
     f = _field(inst, "answer", rf"{{}}^{pre} i_{{{e}}}", "inertia", value)
-    other = (inertia.cuboid_inertia_center if where == "corner" else inertia.cuboid_inertia_corner)(m, w, l, h)
+    other = (inertia.cuboid_inertia_center if where == "corner" else inertia.cuboid_inertia_corner)(
+        m, w, l, h
+    )
     o = float(other[idx[e[0]], idx[e[1]]]) * (-1 if e[0] != e[1] else 1)
     if abs(o - value) > 1e-12:
         f.mistakes.append(Mistake(o, "mis.center_vs_corner"))
@@ -329,7 +381,8 @@ def cuboid_entry(inst: Instance, rng, params: dict) -> None:
 
 @generator
 def steiner_tensor(inst: Instance, rng, params: dict) -> None:
-    """Satz von Steiner in matrix form: ᴬI = ᶜI + m(ᴬu_Cᵀᴬu_C·E₃ − ᴬu_C·ᴬu_Cᵀ) for a cuboid's ᶜI and a random ᴬu_C."""
+    """Satz von Steiner in matrix form: ᴬI = ᶜI + m(ᴬu_Cᵀᴬu_C·E₃ − ᴬu_C·ᴬu_Cᵀ), for a cuboid's ᶜI and a
+    random ᴬu_C."""
     m, w, l, h = _cuboid(rng)
     _cuboid_vars(inst, m, w, l, h)
     I_c = inertia.cuboid_inertia_center(m, w, l, h)
@@ -369,9 +422,17 @@ def principal_plate(inst: Instance, rng, params: dict) -> None:
     phi = min(angles, key=abs)
     if abs(abs(phi) - np.pi / 4) < 1e-9:
         phi = abs(phi)
-    inst.vars.update({"I": Quantity(I, "kg·m²"), "ixx": Quantity(a, "kg·m²"), "iyy": Quantity(c, "kg·m²"),
-                      "ixy": Quantity(b, "kg·m²"), "moments": Quantity(moments, "kg·m²"),
-                      "R": Quantity(R, ""), "phi": Quantity(float(phi), "rad")})
+    inst.vars.update(
+        {
+            "I": Quantity(I, "kg·m²"),
+            "ixx": Quantity(a, "kg·m²"),
+            "iyy": Quantity(c, "kg·m²"),
+            "ixy": Quantity(b, "kg·m²"),
+            "moments": Quantity(moments, "kg·m²"),
+            "R": Quantity(R, ""),
+            "phi": Quantity(float(phi), "rad"),
+        }
+    )
     f = _field(inst, "phi", r"\varphi", "angle", float(phi), unit="deg", atol=np.radians(0.5), rtol=0.01)
     other = phi - np.sign(phi or 1) * np.pi / 2
     f.mistakes += [Mistake(other, "mis.other_axis"), Mistake(-phi, "mis.product_sign")]
@@ -392,9 +453,16 @@ def neighbour_vectors(inst: Instance, rng, params: dict) -> None:
     R12, u12 = tr.R[1], tr.u_next[1]
     u_c2 = robot.links[1].u_c
     u_c_in1 = u12 + R12 @ u_c2
-    inst.vars.update({"R12": Quantity(R12, ""), "R21": Quantity(R12.T, ""), "u12": Quantity(u12, "m"),
-                      "uc2": Quantity(u_c2, "m"), "uc2_in1": Quantity(u_c_in1, "m"),
-                      "rotated": Quantity(R12.T @ u_c_in1, "m")})
+    inst.vars.update(
+        {
+            "R12": Quantity(R12, ""),
+            "R21": Quantity(R12.T, ""),
+            "u12": Quantity(u12, "m"),
+            "uc2": Quantity(u_c2, "m"),
+            "uc2_in1": Quantity(u_c_in1, "m"),
+            "rotated": Quantity(R12.T @ u_c_in1, "m"),
+        }
+    )
     f = _field(inst, "uc_in1", r"{}^1\vec u_{C_2}", "length", u_c_in1, unit="m")
     f.mistakes += [Mistake(R12 @ u_c2, "mis.u_next_missing"), Mistake(u_c2, "mis.not_rotated")]
     _field(inst, "rotated", r"{}^2_1R\,{}^1\vec u_{C_2}", "length", R12.T @ u_c_in1, unit="m")
@@ -428,15 +496,25 @@ def euler_cuboid(inst: Instance, rng, params: dict) -> None:
     omegad = _grid(rng, -2, 2, 1, size=3) if params.get("omegad", True) else np.zeros(3)
     n_c = euler_moment(I, omega, omegad)
     Iw = I @ omega
-    inst.vars.update({"omega": Quantity(omega, "rad/s"), "omegad": Quantity(omegad, "rad/s²"),
-                      "I": Quantity(I, "kg·m²"), "Iw": Quantity(Iw, ""), "Iwd": Quantity(I @ omegad, "N·m"),
-                      "gyro": Quantity(np.cross(omega, Iw), "N·m"), "n_c": Quantity(n_c, "N·m")})
+    inst.vars.update(
+        {
+            "omega": Quantity(omega, "rad/s"),
+            "omegad": Quantity(omegad, "rad/s²"),
+            "I": Quantity(I, "kg·m²"),
+            "Iw": Quantity(Iw, ""),
+            "Iwd": Quantity(I @ omegad, "N·m"),
+            "gyro": Quantity(np.cross(omega, Iw), "N·m"),
+            "n_c": Quantity(n_c, "N·m"),
+        }
+    )
     f = _field(inst, "answer", r"\vec n_C", "torque", n_c)
-    f.mistakes += [Mistake(I @ omegad, "mis.gyro_missing"),
-                   Mistake(I @ omegad + np.cross(Iw, omega), "mis.cross_order")]
+    f.mistakes += [
+        Mistake(I @ omegad, "mis.gyro_missing"),
+        Mistake(I @ omegad + np.cross(Iw, omega), "mis.cross_order"),
+    ]
 
 
-# --- lessons 6 and 7: Newton–Euler --------------------------------------------------------------------------
+# --- lessons 6 and 7: Newton–Euler ------------------------------------------------------------------------
 
 
 def step_label(step: str) -> str:
@@ -445,8 +523,16 @@ def step_label(step: str) -> str:
     i = int(idx)
     if pas == "backward" and qty == "tau":
         return rf"\tau_{{{i + 1}}}"
-    base = {"omega": r"\vec\omega", "omegad": r"\dot{\vec\omega}", "vd": r"\dot{\vec v}", "vd_c": r"\dot{\vec v}",
-            "f_c": r"\vec f", "n_c": r"\vec n", "f": r"\vec f", "n": r"\vec n"}[qty]
+    base = {
+        "omega": r"\vec\omega",
+        "omegad": r"\dot{\vec\omega}",
+        "vd": r"\dot{\vec v}",
+        "vd_c": r"\dot{\vec v}",
+        "f_c": r"\vec f",
+        "n_c": r"\vec n",
+        "f": r"\vec f",
+        "n": r"\vec n",
+    }[qty]
     sub = f"C_{{{i}}}" if qty in ("vd_c", "f_c", "n_c") else str(i)
     return rf"{{}}^{{{i}}}{base}_{{{sub}}}"
 
@@ -478,18 +564,25 @@ def _trace_vars(inst: Instance, robot, tr, st: dict) -> None:
         rev = robot.joints[i].type == "revolute"
         w_in = w_prev + (st["qd"][i] * e if rev else 0.0)
         wd_in = wd_prev + ((st["qdd"][i] * e + np.cross(w_prev, st["qd"][i] * e)) if rev else 0.0)
-        inst.vars.update({
-            f"R_{i}": Quantity(R.copy(), ""), f"Rt_{i}": Quantity(R.T.copy(), ""), f"u_{i}": Quantity(u.copy(), "m"),
-            f"uc_next_{i}": Quantity(u + R @ robot.links[i].u_c, "m"),
-            f"fc_in_{i}": Quantity(R @ tr.forward[i, 4], "N"), f"nc_in_{i}": Quantity(R @ tr.forward[i, 5], "N·m"),
-            f"w_in_{i}": Quantity(np.asarray(w_in, dtype=float), "rad/s"),
-            f"wd_in_{i}": Quantity(np.asarray(wd_in, dtype=float), "rad/s²"),
-        })
+        inst.vars.update(
+            {
+                f"R_{i}": Quantity(R.copy(), ""),
+                f"Rt_{i}": Quantity(R.T.copy(), ""),
+                f"u_{i}": Quantity(u.copy(), "m"),
+                f"uc_next_{i}": Quantity(u + R @ robot.links[i].u_c, "m"),
+                f"fc_in_{i}": Quantity(R @ tr.forward[i, 4], "N"),
+                f"nc_in_{i}": Quantity(R @ tr.forward[i, 5], "N·m"),
+                f"w_in_{i}": Quantity(np.asarray(w_in, dtype=float), "rad/s"),
+                f"wd_in_{i}": Quantity(np.asarray(wd_in, dtype=float), "rad/s²"),
+            }
+        )
     for i in range(n + 1):
         inst.vars[f"f_{i}"] = Quantity(tr.backward[i, 0].copy(), "N")
         inst.vars[f"n_{i}"] = Quantity(tr.backward[i, 1].copy(), "N·m")
     for k in range(n):
-        inst.vars[f"tau_{k + 1}"] = Quantity(float(tr.tau[k]), "N" if robot.joints[k].type == "prismatic" else "N·m")
+        inst.vars[f"tau_{k + 1}"] = Quantity(
+            float(tr.tau[k]), "N" if robot.joints[k].type == "prismatic" else "N·m"
+        )
 
 
 @generator
@@ -509,8 +602,11 @@ def ne_steps(inst: Instance, rng, params: dict) -> None:
     no_g = newton_euler(robot, st["q"], st["qd"], st["qdd"], **{**kw, "gravity": np.zeros(3)})
     g = robot.gravity if st["gravity"] is None else st["gravity"]
     flipped = newton_euler(robot, st["q"], st["qd"], st["qdd"], **{**kw, "gravity": -g})
-    recs = {f"{r['pass']}.{r['quantity']}.{r['index']}": r
-            for r in explain(robot, tr, st["q"], st["qd"], st["qdd"], **kw) if "pass" in r}
+    recs = {
+        f"{r['pass']}.{r['quantity']}.{r['index']}": r
+        for r in explain(robot, tr, st["q"], st["qd"], st["qdd"], **kw)
+        if "pass" in r
+    }
     _trace_vars(inst, robot, tr, st)
     for s in steps:
         value, unit = ne_quantity(tr, robot, s)
@@ -535,7 +631,7 @@ def ne_steps(inst: Instance, rng, params: dict) -> None:
     inst.stepper = lambda step: lab_url(robot, st, extra={"mode": "ne", "step": step})
 
 
-# --- lesson 8: Lagrange ----------------------------------------------------------------------------------------
+# --- lesson 8: Lagrange -----------------------------------------------------------------------------------
 
 
 @generator
@@ -580,7 +676,7 @@ def potential_energy(inst: Instance, rng, params: dict) -> None:
     _field(inst, "answer", r"e_{pot}", "energy", e)
 
 
-# --- lesson 9: comparison ----------------------------------------------------------------------------------------
+# --- lesson 9: comparison ---------------------------------------------------------------------------------
 
 
 @generator
@@ -593,8 +689,9 @@ def opcount(inst: Instance, rng, params: dict) -> None:
     inst.vars["n"] = Quantity(n, "", kind="int")
     for k, v in counts.items():
         inst.vars[k] = Quantity(v, "", kind="int")
-    f = _field(inst, "answer", rf"N_{{{op}}}", "one", float(counts[f"{method}_{op}"]), unit="", rtol=0.0,
-               atol=0.5)
+    f = _field(
+        inst, "answer", rf"N_{{{op}}}", "one", float(counts[f"{method}_{op}"]), unit="", rtol=0.0, atol=0.5
+    )
     f.mistakes.append(Mistake(float(counts[f"{method}_{other}"]), "mis.add_mul"))
 
 

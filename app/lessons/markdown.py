@@ -50,9 +50,15 @@ def parse_args(text: str) -> dict[str, str]:
 class Renderer:
     """Render Markdown text to HTML with the hooks ``resolve`` (placeholders) and ``block`` (fences)."""
 
-    def __init__(self, resolve: Resolver, block: BlockHook | None = None):
+    def __init__(
+        self,
+        resolve: Resolver,
+        block: BlockHook | None = None,
+        skip: Callable[[str, dict[str, str]], bool] | None = None,
+    ):
         self.resolve = resolve
         self.block = block or (lambda kind, args, inner: f'<div class="{kind}">{inner}</div>')
+        self.skip = skip or (lambda kind, args: False)  # a block whose inside is not rendered at all
 
     # --- inline ---------------------------------------------------------------------------------
     def inline(self, text: str) -> str:
@@ -79,8 +85,11 @@ class Renderer:
             url = _PH.sub(lambda p: self.resolve(p.group(1), "url"), m.group(2))
             if not re.match(r"^(/|#|https?://)", url):
                 raise MarkdownError(f"link target must be a site path, #anchor or http(s) URL: {url!r}")
-            label = self._emphasis(html.escape(_PH.sub(lambda p: keep(self.resolve(p.group(1), "text")),
-                                                      m.group(1)), quote=False))
+            label = self._emphasis(
+                html.escape(
+                    _PH.sub(lambda p: keep(self.resolve(p.group(1), "text")), m.group(1)), quote=False
+                )
+            )
             ext = ' rel="noopener" target="_blank"' if url.startswith("http") else ""
             return keep(f'<a href="{html.escape(url)}"{ext}>{label}</a>')
 
@@ -113,8 +122,10 @@ class Renderer:
             m = _FENCE_OPEN.match(stripped)
             if m:
                 close = self._fence_end(lines, i, end)
-                inner = "\n".join(self._blocks(lines, i + 1, close))
-                out.append(self.block(m.group(1), parse_args(m.group(2)), inner))
+                args = parse_args(m.group(2))
+                skipped = self.skip(m.group(1), args)
+                inner = "" if skipped else "\n".join(self._blocks(lines, i + 1, close))
+                out.append(self.block(m.group(1), args, inner))
                 i = close + 1
                 continue
             if _FENCE_CLOSE.match(stripped):
@@ -157,9 +168,16 @@ class Renderer:
     @staticmethod
     def _starts_block(line: str) -> bool:
         s = line.strip()
-        return bool(_FENCE_OPEN.match(s) or _FENCE_CLOSE.match(s) or s.startswith("$$")
-                    or _HEADING.match(s) or _ULIST.match(line) or _OLIST.match(line)
-                    or s.startswith(">") or s.startswith("|"))
+        return bool(
+            _FENCE_OPEN.match(s)
+            or _FENCE_CLOSE.match(s)
+            or s.startswith("$$")
+            or _HEADING.match(s)
+            or _ULIST.match(line)
+            or _OLIST.match(line)
+            or s.startswith(">")
+            or s.startswith("|")
+        )
 
     @staticmethod
     def _fence_end(lines: list[str], i: int, end: int) -> int:
@@ -204,8 +222,9 @@ class Renderer:
             line = lines[j]
             if not line.strip():
                 # a blank line ends the list unless the next line continues it
-                if j + 1 < end and (self._item(lines[j + 1], indent, ordered)
-                                    or _indent(lines[j + 1]) > indent):
+                if j + 1 < end and (
+                    self._item(lines[j + 1], indent, ordered) or _indent(lines[j + 1]) > indent
+                ):
                     j += 1
                     continue
                 break
@@ -213,7 +232,7 @@ class Renderer:
             if item is not None:
                 items.append([item])
             elif _indent(line) > indent and items:
-                items[-1].append(line[indent + 2:] if len(line) > indent + 2 else line.strip())
+                items[-1].append(line[indent + 2 :] if len(line) > indent + 2 else line.strip())
             else:
                 break
             j += 1
@@ -271,10 +290,13 @@ class Renderer:
         if body_rows and re.match(r"^\|?\s*:?-{2,}", body_rows[0]):
             body_rows = body_rows[1:]
         th = "".join(f"<th>{self.inline(c)}</th>" for c in head)
-        trs = "".join("<tr>" + "".join(f"<td>{self.inline(c)}</td>" for c in cells(r)) + "</tr>"
-                      for r in body_rows)
-        out.append(f'<div class="table-scroll"><table class="lesson-table"><thead><tr>{th}</tr></thead>'
-                   f"<tbody>{trs}</tbody></table></div>")
+        trs = "".join(
+            "<tr>" + "".join(f"<td>{self.inline(c)}</td>" for c in cells(r)) + "</tr>" for r in body_rows
+        )
+        out.append(
+            f'<div class="table-scroll"><table class="lesson-table"><thead><tr>{th}</tr></thead>'
+            f"<tbody>{trs}</tbody></table></div>"
+        )
         return j
 
 

@@ -23,7 +23,8 @@ Kinds (state keys ``q``, ``qd``, ``qdd`` in SI, or ``qdeg`` in degrees; ``g=0`` 
 * ``moving:phi=…:omega=…:omegad=…:q=…:v=…:a=…:a0=…[:term=total|relative|coriolis|euler|centripetal|origin]``
   — the lecture's acceleration in a frame B turning about z_A (:func:`.kinematics.moving_frame_terms`)
 * ``geom:<robot>:q=…:link=i:what=u_next|u_c|u_c_in_prev|rotated`` — for link i: ⁱ⁻¹u_i (in {i-1}),
-  ⁱu_Ci (in {i}), ⁱ⁻¹u_Ci = ⁱ⁻¹u_i + ⁱ⁻¹_iR·ⁱu_Ci (in {i-1}) and ⁱ_{i-1}R·ⁱ⁻¹u_Ci (in {i}, the lecture's warning)
+  ⁱu_Ci (in {i}), ⁱ⁻¹u_Ci = ⁱ⁻¹u_i + ⁱ⁻¹_iR·ⁱu_Ci (in {i-1}) and ⁱ_{i-1}R·ⁱ⁻¹u_Ci (in {i}, the lecture's
+  warning)
 * ``ops:ne_mul|ne_add|lagrange_mul|lagrange_add|ratio_mul|ratio_add:n=…`` — the lecture's operation counts
 * ``param:<robot>:what=a|d|alpha|mass|g:link=k`` — a model parameter
 * ``lab:<robot>:q=…[:mode=ne:step=…]`` — a URL into the lab (for link targets)
@@ -90,7 +91,9 @@ class Spec:
         try:
             return parse_number(self.opts[key])
         except ValueError:
-            raise PlaceholderError(f"{{{{{self.source}}}}}: '{key}={self.opts[key]}' is not a number") from None
+            raise PlaceholderError(
+                f"{{{{{self.source}}}}}: '{key}={self.opts[key]}' is not a number"
+            ) from None
 
     def vector(self, key: str, n: int | None = None, default=None) -> np.ndarray:
         if key not in self.opts:
@@ -100,8 +103,9 @@ class Spec:
         try:
             v = np.array([parse_number(x) for x in self.opts[key].split(",")], dtype=float)
         except ValueError:
-            raise PlaceholderError(f"{{{{{self.source}}}}}: '{key}={self.opts[key]}' is not a list of "
-                                   "numbers") from None
+            raise PlaceholderError(
+                f"{{{{{self.source}}}}}: '{key}={self.opts[key]}' is not a list of numbers"
+            ) from None
         if n is not None and v.shape != (n,):
             raise PlaceholderError(f"{{{{{self.source}}}}}: '{key}' needs {n} numbers, got {v.size}")
         return v
@@ -207,11 +211,13 @@ def _ne_trace(robot_id: str, key: tuple):
 
 
 def _tkey(st: dict) -> tuple:
-    return tuple(None if st[k] is None else tuple(np.asarray(st[k]).tolist())
-                 for k in ("q", "qd", "qdd", "gravity", "f_N", "n_N"))
+    return tuple(
+        None if st[k] is None else tuple(np.asarray(st[k]).tolist())
+        for k in ("q", "qd", "qdd", "gravity", "f_N", "n_N")
+    )
 
 
-# --- the kinds ---------------------------------------------------------------------------------------------
+# --- the kinds --------------------------------------------------------------------------------------------
 
 
 def _tau(spec: Spec) -> Quantity:
@@ -223,8 +229,16 @@ def _tau(spec: Spec) -> Quantity:
     part = "tau" if part == "total" else part
     if part not in PARTS:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: part must be one of total, {', '.join(PARTS[1:])}")
-    d = decompose(robot, st["q"], st["qd"], st["qdd"], gravity=st["gravity"], friction=st["friction"],
-                  f_N=st["f_N"], n_N=st["n_N"])
+    d = decompose(
+        robot,
+        st["q"],
+        st["qd"],
+        st["qdd"],
+        gravity=st["gravity"],
+        friction=st["friction"],
+        f_N=st["f_N"],
+        n_N=st["n_N"],
+    )
     vals = getattr(d, part)
     j = _joint_index(spec, robot)
     if j is None:
@@ -264,8 +278,10 @@ def _epot(spec: Spec) -> Quantity:
     robot = _robot(spec)
     st = state(spec, robot)
     T = frame_poses(robot, st["q"])
-    e = sum(-lk.mass * float(robot.gravity @ (T[i][:3, :3] @ lk.u_c + T[i][:3, 3]))
-            for i, lk in enumerate(robot.links, start=1))
+    e = sum(
+        -lk.mass * float(robot.gravity @ (T[i][:3, :3] @ lk.u_c + T[i][:3, 3]))
+        for i, lk in enumerate(robot.links, start=1)
+    )
     return Quantity(float(e), "J")
 
 
@@ -287,8 +303,9 @@ def _ne_tex(spec: Spec) -> Quantity:
     st = state(spec, robot)
     pas, qty, index = parse_step(spec.need("step"), robot.dof, f"{{{{{spec.source}}}}}")
     trace = _ne_trace(robot.id, _tkey(st))
-    recs = explain(robot, trace, st["q"], st["qd"], st["qdd"], gravity=st["gravity"], f_N=st["f_N"],
-                   n_N=st["n_N"])
+    recs = explain(
+        robot, trace, st["q"], st["qd"], st["qdd"], gravity=st["gravity"], f_N=st["f_N"], n_N=st["n_N"]
+    )
     for r in recs:
         if r.get("pass") == pas and r.get("quantity") == qty and r.get("index") == index:
             return Quantity(r["latex_numbers"] if spec.get("which") == "numbers" else r["latex"], kind="tex")
@@ -312,8 +329,14 @@ def _lagrange(spec: Spec) -> Quantity:
     st = state(spec, robot)
     ev = lag.derive(robot).evaluate(st["q"], st["qd"], st["qdd"])
     what = spec.get("what", "tau")
-    table = {"tau": (ev.tau, "N·m"), "e_kin": (ev.e_kin, "J"), "e_pot": (ev.e_pot, "J"),
-             "M": (ev.mass_matrix, "kg·m²"), "g": (ev.gravity, "N·m"), "n": (ev.coriolis, "N·m")}
+    table = {
+        "tau": (ev.tau, "N·m"),
+        "e_kin": (ev.e_kin, "J"),
+        "e_pot": (ev.e_pot, "J"),
+        "M": (ev.mass_matrix, "kg·m²"),
+        "g": (ev.gravity, "N·m"),
+        "n": (ev.coriolis, "N·m"),
+    }
     if what not in table:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: what= must be one of {', '.join(table)}")
     value, unit = table[what]
@@ -389,8 +412,7 @@ def _euler(spec: Spec) -> Quantity:
     w = spec.vector("omega", 3)
     wd = spec.vector("omegad", 3, default=np.zeros(3))
     term = spec.get("term", "total")
-    table = {"total": euler_moment(I, w, wd), "inertial": I @ wd, "gyro": np.cross(w, I @ w),
-             "L": I @ w}
+    table = {"total": euler_moment(I, w, wd), "inertial": I @ wd, "gyro": np.cross(w, I @ w), "L": I @ w}
     if term not in table:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: term= must be one of {', '.join(table)}")
     return Quantity(table[term], "" if term == "L" else "N·m")
@@ -400,9 +422,13 @@ def _moving(spec: Spec) -> Quantity:
     from .kinematics import moving_frame_terms
 
     terms = moving_frame_terms(
-        phi=spec.number("phi", 0.0), omega=spec.number("omega", 0.0), omegad=spec.number("omegad", 0.0),
-        q_b=spec.vector("q", 3, default=np.zeros(3)), v_b=spec.vector("v", 3, default=np.zeros(3)),
-        a_b=spec.vector("a", 3, default=np.zeros(3)), a_origin=spec.vector("a0", 3, default=np.zeros(3)),
+        phi=spec.number("phi", 0.0),
+        omega=spec.number("omega", 0.0),
+        omegad=spec.number("omegad", 0.0),
+        q_b=spec.vector("q", 3, default=np.zeros(3)),
+        v_b=spec.vector("v", 3, default=np.zeros(3)),
+        a_b=spec.vector("a", 3, default=np.zeros(3)),
+        a_origin=spec.vector("a0", 3, default=np.zeros(3)),
     )
     term = spec.get("term", "total")
     if term not in terms:
@@ -460,8 +486,14 @@ def _param(spec: Spec) -> Quantity:
 LAB_KEYS = ("q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units", "mode", "step")
 
 
-def lab_url(robot, st: dict | None = None, *, lang: str | None = None, embed: bool = False,
-            extra: Mapping[str, str] | None = None) -> str:
+def lab_url(
+    robot,
+    st: dict | None = None,
+    *,
+    lang: str | None = None,
+    embed: bool = False,
+    extra: Mapping[str, str] | None = None,
+) -> str:
     """``/lab/{robot}?q=…&qd=…&qdd=…[&mode=ne&step=…][&embed=1]`` (LAB_PROTOCOL.md deep links)."""
     params: dict[str, str] = {}
     if st is not None:
@@ -498,13 +530,25 @@ def _lab(spec: Spec, lang: str) -> Quantity:
 
 
 KINDS = {
-    "tau": _tau, "M": _mass_matrix, "ne": _ne, "ne_tex": _ne_tex, "lagrange": _lagrange,
-    "lagrange_tex": _lagrange_tex, "inertia": _inertia, "principal": _principal, "moving": _moving,
-    "ops": _ops, "param": _param, "geom": _geom, "euler": _euler, "ekin": _ekin, "epot": _epot,
+    "tau": _tau,
+    "M": _mass_matrix,
+    "ne": _ne,
+    "ne_tex": _ne_tex,
+    "lagrange": _lagrange,
+    "lagrange_tex": _lagrange_tex,
+    "inertia": _inertia,
+    "principal": _principal,
+    "moving": _moving,
+    "ops": _ops,
+    "param": _param,
+    "geom": _geom,
+    "euler": _euler,
+    "ekin": _ekin,
+    "epot": _epot,
 }
 
 
-# --- formatting ----------------------------------------------------------------------------------------------
+# --- formatting -------------------------------------------------------------------------------------------
 
 
 def _select(spec: Spec, q: Quantity) -> Quantity:
@@ -532,7 +576,9 @@ def _select(spec: Spec, q: Quantity) -> Quantity:
         except KeyError:
             raise PlaceholderError(f"{{{{{spec.source}}}}}: unknown unit '{target}'") from None
         if not q.unit or family_of(q.unit) != fam_target:
-            raise PlaceholderError(f"{{{{{spec.source}}}}}: cannot show {q.unit or 'a pure number'} in {target}")
+            raise PlaceholderError(
+                f"{{{{{spec.source}}}}}: cannot show {q.unit or 'a pure number'} in {target}"
+            )
         value = value / factor(target) if isinstance(value, np.ndarray) else float(value) / factor(target)
         unit = target
     digits = int(spec.get("digits", q.digits))
@@ -544,14 +590,17 @@ def evaluate(source: str, *, lang: str = "en", variables: Mapping[str, Quantity]
     spec = parse(source)
     if spec.kind == "v":
         if not spec.args or variables is None or spec.args[0] not in variables:
-            raise PlaceholderError(f"{{{{{source}}}}}: no exercise value '{spec.args[0] if spec.args else ''}'")
+            raise PlaceholderError(
+                f"{{{{{source}}}}}: no exercise value '{spec.args[0] if spec.args else ''}'"
+            )
         return _select(spec, variables[spec.args[0]])
     if spec.kind == "lab":
         return _lab(spec, lang)
     fn = KINDS.get(spec.kind)
     if fn is None:
-        raise PlaceholderError(f"{{{{{source}}}}}: unknown kind '{spec.kind}' "
-                               f"(known: {', '.join(sorted([*KINDS, 'lab', 'v']))})")
+        raise PlaceholderError(
+            f"{{{{{source}}}}}: unknown kind '{spec.kind}' (known: {', '.join(sorted([*KINDS, 'lab', 'v']))})"
+        )
     try:
         return _select(spec, fn(spec))
     except PlaceholderError:
@@ -560,8 +609,9 @@ def evaluate(source: str, *, lang: str = "en", variables: Mapping[str, Quantity]
         raise PlaceholderError(f"{{{{{source}}}}}: {exc}") from None
 
 
-def render(source: str, mode: str, *, lang: str = "en",
-           variables: Mapping[str, Quantity] | None = None) -> str:
+def render(
+    source: str, mode: str, *, lang: str = "en", variables: Mapping[str, Quantity] | None = None
+) -> str:
     """A placeholder as HTML (``mode="text"``), LaTeX (``"math"``) or a URL (``"url"``)."""
     spec = parse(source)
     q = evaluate(source, lang=lang, variables=variables)
@@ -586,9 +636,12 @@ def render(source: str, mode: str, *, lang: str = "en",
         return fmt.value_tex(q.value, lang, q.digits, unit, row=spec.get("row") == "1")
     unit = q.unit if show_unit else ""
     text = fmt.value_text(q.value, lang, q.digits, unit)
-    data = html.escape(repr(float(q.value)) if np.ndim(q.value) == 0 else
-                       ",".join(repr(float(x)) for x in np.ravel(q.value)))
-    return f'<span class="num" data-value="{data}" data-unit="{html.escape(q.unit)}">{html.escape(text)}</span>'
+    data = html.escape(
+        repr(float(q.value)) if np.ndim(q.value) == 0 else ",".join(repr(float(x)) for x in np.ravel(q.value))
+    )
+    return (
+        f'<span class="num" data-value="{data}" data-unit="{html.escape(q.unit)}">{html.escape(text)}</span>'
+    )
 
 
 def known_units() -> set[str]:

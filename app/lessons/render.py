@@ -59,8 +59,12 @@ def _figure(kind: str, args: dict[str, str], caption: str, lang: str, figures: l
             robot = builtin_robot(rid)
         except KeyError:
             raise RenderError(f"figure {n}: unknown robot '{rid}'") from None
-        spec = Spec(kind="figure", args=[rid], opts={k: v for k, v in args.items() if k != "robot"},
-                    source=f"figure {kind} robot={rid}")
+        spec = Spec(
+            kind="figure",
+            args=[rid],
+            opts={k: v for k, v in args.items() if k != "robot"},
+            source=f"figure {kind} robot={rid}",
+        )
         st = state(spec, robot)
         extra = {k: args[k] for k in ("parts", "units") if k in args}
         if kind == "stepper":
@@ -71,16 +75,20 @@ def _figure(kind: str, args: dict[str, str], caption: str, lang: str, figures: l
         link = lab_url(robot, st, lang=lang, extra=extra)
         height = int(args.get("height", 460 if kind == "lab" else 560))
         figures.append({"kind": kind, "url": src, "link": link, "robot": rid})
-        return (f'<figure class="lesson-figure lab-figure" id="fig-{n}">'
-                f'<div class="frame" style="height:{height}px">'
-                f'<iframe src="{html.escape(src)}" loading="lazy" title="{html.escape(label)}"></iframe></div>'
-                f'{cap}<a class="open-lab" href="{html.escape(link)}" target="_blank">'
-                f'{ui.t("page.open_lab", lang)} ↗</a></figure>')
+        return (
+            f'<figure class="lesson-figure lab-figure" id="fig-{n}">'
+            f'<div class="frame" style="height:{height}px">'
+            f'<iframe src="{html.escape(src)}" loading="lazy" title="{html.escape(label)}"></iframe></div>'
+            f'{cap}<a class="open-lab" href="{html.escape(link)}" target="_blank">'
+            f"{ui.t('page.open_lab', lang)} ↗</a></figure>"
+        )
     if kind in WIDGETS:
         figures.append({"kind": kind, "config": dict(args)})
-        return (f'<figure class="lesson-figure widget-figure" id="fig-{n}">'
-                f'<div class="widget" data-widget="{kind}" data-config="{html.escape(json.dumps(args))}">'
-                f'<p class="widget-loading">{ui.t("page.loading", lang)}</p></div>{cap}</figure>')
+        return (
+            f'<figure class="lesson-figure widget-figure" id="fig-{n}">'
+            f'<div class="widget" data-widget="{kind}" data-config="{html.escape(json.dumps(args))}">'
+            f'<p class="widget-loading">{ui.t("page.loading", lang)}</p></div>{cap}</figure>'
+        )
     raise RenderError(f"figure {n}: unknown kind '{kind}' (lab, stepper, {', '.join(WIDGETS)})")
 
 
@@ -95,8 +103,9 @@ def expand_macros(text: str, macros: dict[str, str]) -> str:
     return re.sub(r"@\{([\w-]+)\}", sub, text)
 
 
-def render_body(markdown_text: str, lang: str, figures: list[dict] | None = None,
-                macros: dict[str, str] | None = None) -> str:
+def render_body(
+    markdown_text: str, lang: str, figures: list[dict] | None = None, macros: dict[str, str] | None = None
+) -> str:
     """Markdown with placeholders and fenced blocks → HTML, in ``lang``."""
     figures = [] if figures is None else figures
     markdown_text = expand_macros(markdown_text, macros or {})
@@ -114,18 +123,29 @@ def render_body(markdown_text: str, lang: str, figures: list[dict] | None = None
 
             if lagrange_module() is not None:
                 return inner
-            return (f'<aside class="box box-note pending" data-requires="{module}">'
-                    f'<div class="box-title">{ui.t("box.note", lang)}</div>'
-                    f'<p>{ui.t("page.module_pending", lang, module="app.dynamics." + module)}</p></aside>')
+            return (
+                f'<aside class="box box-note pending" data-requires="{module}">'
+                f'<div class="box-title">{ui.t("box.note", lang)}</div>'
+                f"<p>{ui.t('page.module_pending', lang, module='app.dynamics.' + module)}</p></aside>"
+            )
         if kind == "details":
-            return (f'<details class="box box-details"><summary>{ui.t("box.details", lang)}</summary>'
-                    f"{inner}</details>")
+            return (
+                f'<details class="box box-details"><summary>{ui.t("box.details", lang)}</summary>'
+                f"{inner}</details>"
+            )
         if kind in BOXES:
-            return (f'<aside class="box box-{kind}"><div class="box-title">{ui.t("box." + kind, lang)}</div>'
-                    f"{inner}</aside>")
+            return (
+                f'<aside class="box box-{kind}"><div class="box-title">{ui.t("box." + kind, lang)}</div>'
+                f"{inner}</aside>"
+            )
         raise RenderError(f"unknown block '::: {kind}' ({', '.join(('figure', *BOXES))})")
 
-    renderer = Renderer(lambda s, mode: render_placeholder(s, mode, lang=lang), block)
+    def skip(kind: str, args: dict[str, str]) -> bool:
+        from .placeholders import lagrange_module
+
+        return kind == "requires" and next(iter(args), "") == "lagrange" and lagrange_module() is None
+
+    renderer = Renderer(lambda s, mode: render_placeholder(s, mode, lang=lang), block, skip)
     return renderer.render(markdown_text)
 
 
@@ -165,37 +185,46 @@ def page_html(lesson: Lesson, lang: str, root=None) -> str:
     nav = []
     if idx > 0:
         p = lessons[idx - 1]
-        nav.append(f'<a class="prev" rel="prev" href="/lessons/{p.id}?lang={lang}">← '
-                   f'{html.escape(ui.t("page.prev", lang, title=p.title.get(lang)))}</a>')
+        nav.append(
+            f'<a class="prev" rel="prev" href="/lessons/{p.id}?lang={lang}">← '
+            f"{html.escape(ui.t('page.prev', lang, title=p.title.get(lang)))}</a>"
+        )
     if idx + 1 < len(lessons):
         nx = lessons[idx + 1]
-        nav.append(f'<a class="next" rel="next" href="/lessons/{nx.id}?lang={lang}">'
-                   f'{html.escape(ui.t("page.next", lang, title=nx.title.get(lang)))} →</a>')
+        nav.append(
+            f'<a class="next" rel="next" href="/lessons/{nx.id}?lang={lang}">'
+            f"{html.escape(ui.t('page.next', lang, title=nx.title.get(lang)))} →</a>"
+        )
     data = {
-        "lesson": lesson.id, "lang": lang, "number": idx + 1,
+        "lesson": lesson.id,
+        "lang": lang,
+        "number": idx + 1,
         "exercises": [e.id for e in lesson.exercises],
         "lessons": [{"id": x.id, "exercises": [e.id for e in x.exercises]} for x in lessons],
         "ui": ui.bundle(lang),
     }
-    return _fill(_template("lesson.html"), {
-        "LANG": lang,
-        "TITLE": html.escape(r.title),
-        "TEASER": html.escape(r.teaser),
-        "NUMBER": html.escape(ui.t("page.lesson_n", lang, n=idx + 1)),
-        "BODY": r.html,
-        "NAV": "".join(nav),
-        "DATA": _json_script(data),
-        "UI_LESSONS": ui.t("page.lessons", lang),
-        "UI_EXERCISES": ui.t("page.exercises", lang),
-        "UI_EXERCISES_HINT": ui.t("page.exercises_hint", lang),
-        "UI_SEED": ui.t("page.seed", lang),
-        "UI_SEED_CHANGE": ui.t("page.seed_change", lang),
-        "UI_EXPORT": ui.t("page.export", lang),
-        "UI_IMPORT": ui.t("page.import", lang),
-        "UI_LANG": ui.t("page.lang", lang),
-        "UI_LOADING": ui.t("page.loading", lang),
-        "UI_HOME": ui.t("page.home", lang),
-    })
+    return _fill(
+        _template("lesson.html"),
+        {
+            "LANG": lang,
+            "TITLE": html.escape(r.title),
+            "TEASER": html.escape(r.teaser),
+            "NUMBER": html.escape(ui.t("page.lesson_n", lang, n=idx + 1)),
+            "BODY": r.html,
+            "NAV": "".join(nav),
+            "DATA": _json_script(data),
+            "UI_LESSONS": ui.t("page.lessons", lang),
+            "UI_EXERCISES": ui.t("page.exercises", lang),
+            "UI_EXERCISES_HINT": ui.t("page.exercises_hint", lang),
+            "UI_SEED": ui.t("page.seed", lang),
+            "UI_SEED_CHANGE": ui.t("page.seed_change", lang),
+            "UI_EXPORT": ui.t("page.export", lang),
+            "UI_IMPORT": ui.t("page.import", lang),
+            "UI_LANG": ui.t("page.lang", lang),
+            "UI_LOADING": ui.t("page.loading", lang),
+            "UI_HOME": ui.t("page.home", lang),
+        },
+    )
 
 
 def index_html(lang: str, root=None) -> str:
@@ -207,27 +236,36 @@ def index_html(lang: str, root=None) -> str:
             f'<li data-lesson="{x.id}"><a href="/lessons/{x.id}?lang={lang}">'
             f'<span class="n">{k}</span><span class="t">{html.escape(x.title.get(lang))}</span>'
             f'<span class="teaser">{html.escape(x.teaser.get(lang))}</span>'
-            f'<span class="progress" data-total="{len(x.exercises)}"></span></a></li>')
-    data = {"lang": lang, "lessons": [{"id": x.id, "exercises": [e.id for e in x.exercises]} for x in lessons],
-            "ui": ui.bundle(lang)}
-    return _fill(_template("index.html"), {
-        "LANG": lang,
-        "TITLE": html.escape(ui.t("page.index_title", lang)),
-        "INTRO": html.escape(ui.t("page.index_intro", lang)),
-        "ITEMS": "".join(items),
-        "DATA": _json_script(data),
-        "UI_LESSONS": ui.t("page.lessons", lang),
-        "UI_SEED": ui.t("page.seed", lang),
-        "UI_SEED_CHANGE": ui.t("page.seed_change", lang),
-        "UI_EXPORT": ui.t("page.export", lang),
-        "UI_IMPORT": ui.t("page.import", lang),
-        "UI_LANG": ui.t("page.lang", lang),
-        "UI_HOME": ui.t("page.home", lang),
-    })
+            f'<span class="progress" data-total="{len(x.exercises)}"></span></a></li>'
+        )
+    data = {
+        "lang": lang,
+        "lessons": [{"id": x.id, "exercises": [e.id for e in x.exercises]} for x in lessons],
+        "ui": ui.bundle(lang),
+    }
+    return _fill(
+        _template("index.html"),
+        {
+            "LANG": lang,
+            "TITLE": html.escape(ui.t("page.index_title", lang)),
+            "INTRO": html.escape(ui.t("page.index_intro", lang)),
+            "ITEMS": "".join(items),
+            "DATA": _json_script(data),
+            "UI_LESSONS": ui.t("page.lessons", lang),
+            "UI_SEED": ui.t("page.seed", lang),
+            "UI_SEED_CHANGE": ui.t("page.seed_change", lang),
+            "UI_EXPORT": ui.t("page.export", lang),
+            "UI_IMPORT": ui.t("page.import", lang),
+            "UI_LANG": ui.t("page.lang", lang),
+            "UI_HOME": ui.t("page.home", lang),
+        },
+    )
 
 
 def not_found_html(lang: str) -> str:
-    return (f'<!doctype html><html lang="{lang}"><meta charset="utf-8"><title>404</title>'
-            f'<link rel="stylesheet" href="/static/css/app.css"><body><main class="start"><p>'
-            f'{ui.t("page.not_found", lang)} <a href="/lessons?lang={lang}">{ui.t("page.lessons", lang)}</a>'
-            f"</p></main></body></html>")
+    return (
+        f'<!doctype html><html lang="{lang}"><meta charset="utf-8"><title>404</title>'
+        f'<link rel="stylesheet" href="/static/css/app.css"><body><main class="start"><p>'
+        f'{ui.t("page.not_found", lang)} <a href="/lessons?lang={lang}">{ui.t("page.lessons", lang)}</a>'
+        f"</p></main></body></html>"
+    )

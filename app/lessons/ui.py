@@ -17,9 +17,9 @@ STRINGS: dict[str, dict[str, str]] = {
     "page.exercises": {"de": "Übungen", "en": "Exercises"},
     "page.exercises_hint": {
         "de": "Die Zahlen sind aus deinem Seed gewürfelt; geprüft wird auf dem Server. Dezimalkomma und "
-              "-punkt gehen beide, ebenso Ausdrücke wie pi/6 oder sqrt(2)/2.",
+        "-punkt gehen beide, ebenso Ausdrücke wie pi/6 oder sqrt(2)/2.",
         "en": "The numbers are drawn from your seed; answers are checked on the server. Decimal comma or "
-              "point both work, as do expressions such as pi/6 or sqrt(2)/2.",
+        "point both work, as do expressions such as pi/6 or sqrt(2)/2.",
     },
     "page.seed": {"de": "Dein Seed", "en": "Your seed"},
     "page.seed_change": {"de": "Seed ändern", "en": "Change seed"},
@@ -32,10 +32,17 @@ STRINGS: dict[str, dict[str, str]] = {
     "page.progress_n": {"de": "{done} von {total} gelöst", "en": "{done} of {total} solved"},
     "page.export": {"de": "Fortschritt exportieren", "en": "Export progress"},
     "page.import": {"de": "Fortschritt importieren", "en": "Import progress"},
-    "page.import_ok": {"de": "Fortschritt importiert: {n} Einträge.", "en": "Progress imported: {n} entries."},
-    "page.import_bad": {"de": "Diese Datei ist kein RoboDyn-Fortschritt.", "en": "This file is not RoboDyn progress."},
+    "page.import_ok": {
+        "de": "Fortschritt importiert: {n} Einträge.",
+        "en": "Progress imported: {n} entries.",
+    },
+    "page.import_bad": {
+        "de": "Diese Datei ist kein RoboDyn-Fortschritt.",
+        "en": "This file is not RoboDyn progress.",
+    },
     "page.storage_off": {
-        "de": "Der Browser speichert nichts (privater Modus?): exportiere deinen Fortschritt vor dem Schließen.",
+        "de": "Der Browser speichert nichts (privater Modus?): exportiere deinen Fortschritt vor dem "
+        "Schließen.",
         "en": "This browser does not store anything (private mode?): export your progress before closing.",
     },
     "page.lang": {"de": "Sprache", "en": "Language"},
@@ -48,13 +55,15 @@ STRINGS: dict[str, dict[str, str]] = {
     "page.index_title": {"de": "Lektionen zur Roboterdynamik", "en": "Lessons on robot dynamics"},
     "page.index_intro": {
         "de": "Neun Lektionen entlang der Vorlesung Robotermodellierung IV: vom Zweck des dynamischen "
-              "Modells über Newton–Euler bis Lagrange, jede mit lebenden Abbildungen und Übungen.",
+        "Modells über Newton–Euler bis Lagrange, jede mit lebenden Abbildungen und Übungen.",
         "en": "Nine lessons along the lecture Robotermodellierung IV: from what the dynamic model is for, "
-              "through Newton–Euler, to Lagrange, each with live figures and exercises.",
+        "through Newton–Euler, to Lagrange, each with live figures and exercises.",
     },
     "page.module_pending": {
-        "de": "Dieser Teil rechnet mit {module}; das Modul entsteht gerade und ist in dieser Installation noch nicht da.",
-        "en": "This part computes with {module}; the module is being written and is not in this installation yet.",
+        "de": "Dieser Teil rechnet mit {module}; das Modul entsteht gerade und ist in dieser "
+        "Installation noch nicht da.",
+        "en": "This part computes with {module}; the module is being written and is not in this "
+        "installation yet.",
     },
     "page.not_found": {"de": "Diese Lektion gibt es nicht.", "en": "There is no such lesson."},
     # --- boxes ---
@@ -87,37 +96,55 @@ STRINGS: dict[str, dict[str, str]] = {
     "ex.solved": {"de": "gelöst", "en": "solved"},
     "ex.revealed": {"de": "Lösung angesehen", "en": "solution seen"},
     "ex.attempts": {"de": "Versuche: {n}", "en": "Attempts: {n}"},
-    "ex.open_stepper": {"de": "Im Newton–Euler-Schrittmodus öffnen (bei {step})",
-                        "en": "Open the Newton–Euler stepper (at {step})"},
+    "ex.open_stepper": {
+        "de": "Im Newton–Euler-Schrittmodus öffnen (bei {step})",
+        "en": "Open the Newton–Euler stepper (at {step})",
+    },
     "ex.show_stepper": {"de": "Schrittmodus hier anzeigen", "en": "Show the stepper here"},
-    "ex.multiple": {"de": "Mehrere Antworten können richtig sein.", "en": "More than one answer may be right."},
+    "ex.multiple": {
+        "de": "Mehrere Antworten können richtig sein.",
+        "en": "More than one answer may be right.",
+    },
     "ex.single": {"de": "Genau eine Antwort ist richtig.", "en": "Exactly one answer is right."},
-    "ex.order_hint": {"de": "Bringe die Einträge mit ↑/↓ in die richtige Reihenfolge.",
-                      "en": "Put the entries in the right order with ↑/↓."},
+    "ex.order_hint": {
+        "de": "Bringe die Einträge mit ↑/↓ in die richtige Reihenfolge.",
+        "en": "Put the entries in the right order with ↑/↓.",
+    },
     "ex.tolerance": {"de": "Toleranz ±{pct} %", "en": "tolerance ±{pct} %"},
     "ex.exact": {"de": "exakt", "en": "exact"},
     # --- feedback ---
     "fb.correct": {"de": "Richtig!", "en": "Correct!"},
     "fb.wrong": {"de": "Noch nicht richtig.", "en": "Not right yet."},
     "fb.wrong_fields": {"de": "Noch nicht richtig: {fields}.", "en": "Not right yet: {fields}."},
-    "fb.first_wrong": {"de": "Die erste abweichende Größe ist {step}.",
-                       "en": "The first quantity that differs is {step}."},
+    "fb.first_wrong": {
+        "de": "Die erste abweichende Größe ist {step}.",
+        "en": "The first quantity that differs is {step}.",
+    },
     "fb.components": {"de": "Komponenten {which} weichen ab.", "en": "Components {which} differ."},
     "fb.entries": {"de": "{n} Einträge weichen ab.", "en": "{n} entries differ."},
     "fb.too_large": {"de": "Dein Wert ist zu groß.", "en": "Your value is too large."},
     "fb.too_small": {"de": "Dein Wert ist zu klein.", "en": "Your value is too small."},
-    "fb.sign": {"de": "Der Betrag stimmt, das Vorzeichen nicht.", "en": "The magnitude is right, the sign is not."},
+    "fb.sign": {
+        "de": "Der Betrag stimmt, das Vorzeichen nicht.",
+        "en": "The magnitude is right, the sign is not.",
+    },
     "fb.unit_mismatch": {
         "de": "Die Zahl passt zur Einheit {unit}, nicht zur gewählten {chosen}. Prüfe die Einheit.",
         "en": "The number fits the unit {unit}, not the chosen {chosen}. Check the unit.",
     },
     "fb.choice_wrong": {"de": "Die Auswahl stimmt noch nicht.", "en": "The selection is not right yet."},
-    "fb.choice_partial": {"de": "Teilweise richtig: es fehlt etwas oder ist zu viel ausgewählt.",
-                          "en": "Partly right: something is missing or too much is selected."},
-    "fb.order_wrong": {"de": "Die Reihenfolge stimmt ab Position {pos} nicht.",
-                       "en": "The order is wrong from position {pos} on."},
-    "fb.solution_after": {"de": "Nach {n} weiteren Fehlversuchen wird die Lösung gezeigt.",
-                          "en": "The solution is shown after {n} more wrong attempts."},
+    "fb.choice_partial": {
+        "de": "Teilweise richtig: es fehlt etwas oder ist zu viel ausgewählt.",
+        "en": "Partly right: something is missing or too much is selected.",
+    },
+    "fb.order_wrong": {
+        "de": "Die Reihenfolge stimmt ab Position {pos} nicht.",
+        "en": "The order is wrong from position {pos} on.",
+    },
+    "fb.solution_after": {
+        "de": "Nach {n} weiteren Fehlversuchen wird die Lösung gezeigt.",
+        "en": "The solution is shown after {n} more wrong attempts.",
+    },
     # --- typical mistakes ---
     "mis.no_gravity": {
         "de": "Ohne Gravitation gerechnet? Sie steckt in der Basisbeschleunigung ⁰v̇_0 = −⁰g.",
@@ -128,8 +155,10 @@ STRINGS: dict[str, dict[str, str]] = {
         "en": "Sign of gravity: ⁰v̇_0 = −⁰g, the base is accelerated upwards by 1 g.",
     },
     "mis.moment_last_term": {
-        "de": "Im Momentenausgleich fehlt der letzte Term ⁱu_{i+1} × ⁱ_{i+1}R·ⁱ⁺¹f_{i+1} – auf der Folie ist er abgeschnitten.",
-        "en": "The moment balance lacks its last term ⁱu_{i+1} × ⁱ_{i+1}R·ⁱ⁺¹f_{i+1} – the slide cuts it off.",
+        "de": "Im Momentenausgleich fehlt der letzte Term ⁱu_{i+1} × ⁱ_{i+1}R·ⁱ⁺¹f_{i+1} – auf der Folie "
+        "ist er abgeschnitten.",
+        "en": "The moment balance lacks its last term ⁱu_{i+1} × ⁱ_{i+1}R·ⁱ⁺¹f_{i+1} – the slide cuts it "
+        "off.",
     },
     "mis.omegad_coupling": {
         "de": "Es fehlt der Term ⁱω_i × θ̇_{i+1}·ⁱe_zi in der Winkelbeschleunigung.",
@@ -157,7 +186,8 @@ STRINGS: dict[str, dict[str, str]] = {
     },
     "mis.center_vs_corner": {
         "de": "Das ist der Tensor um den Schwerpunkt; gefragt ist er um die Ecke A (oder umgekehrt).",
-        "en": "That is the tensor about the centre of mass; the question asks about the corner A (or the other way round).",
+        "en": "That is the tensor about the centre of mass; the question asks about the corner A (or the "
+        "other way round).",
     },
     "mis.outer_missing": {
         "de": "Es fehlt das dyadische Produkt ᴬu_C·ᴬu_Cᵀ (die Folie schreibt es fälschlich als ᴬu_Cᵀ·ᴬu_C).",
@@ -184,8 +214,10 @@ STRINGS: dict[str, dict[str, str]] = {
         "en": "Order of the cross product: ω × (ᶜI·ω), not (ᶜI·ω) × ω.",
     },
     "mis.u_next_missing": {
-        "de": "Ortsvektoren: ⁱu_C{i+1} = ⁱu_{i+1} + ⁱ_{i+1}R·ⁱ⁺¹u_C{i+1} – der Vektor zum Ursprung i+1 fehlt.",
-        "en": "Position vectors: ⁱu_C{i+1} = ⁱu_{i+1} + ⁱ_{i+1}R·ⁱ⁺¹u_C{i+1} – the vector to origin i+1 is missing.",
+        "de": "Ortsvektoren: ⁱu_C{i+1} = ⁱu_{i+1} + ⁱ_{i+1}R·ⁱ⁺¹u_C{i+1} – der Vektor zum Ursprung i+1 "
+        "fehlt.",
+        "en": "Position vectors: ⁱu_C{i+1} = ⁱu_{i+1} + ⁱ_{i+1}R·ⁱ⁺¹u_C{i+1} – the vector to origin i+1 "
+        "is missing.",
     },
     "mis.not_rotated": {
         "de": "Nur gedreht ist nicht genug: Ortsvektoren beziehen sich auf verschiedene Ursprünge.",
@@ -194,16 +226,22 @@ STRINGS: dict[str, dict[str, str]] = {
     "mis.half": {"de": "Faktor ½ vergessen?", "en": "Forgot the factor ½?"},
     "mis.add_mul": {
         "de": "Das ist die Zahl der anderen Operation (Additionen statt Multiplikationen oder umgekehrt).",
-        "en": "That is the count of the other operation (additions instead of multiplications or vice versa).",
+        "en": "That is the count of the other operation (additions instead of multiplications or vice "
+        "versa).",
     },
     # --- answer errors ---
     "answer.empty": {"de": "Bitte einen Wert eingeben.", "en": "Please enter a value."},
     "answer.not_a_number": {"de": "„{text}“ ist keine Zahl.", "en": "“{text}” is not a number."},
-    "answer.wrong_family": {"de": "Die Einheit „{unit}“ passt nicht; erlaubt: {allowed}.",
-                            "en": "The unit “{unit}” does not fit; allowed: {allowed}."},
+    "answer.wrong_family": {
+        "de": "Die Einheit „{unit}“ passt nicht; erlaubt: {allowed}.",
+        "en": "The unit “{unit}” does not fit; allowed: {allowed}.",
+    },
     "answer.shape": {"de": "Erwartet werden {n} Werte.", "en": "{n} values are expected."},
     "answer.missing": {"de": "Es fehlt die Angabe für {field}.", "en": "The value for {field} is missing."},
-    "answer.bad": {"de": "Die Antwort hat nicht die erwartete Form.", "en": "The answer does not have the expected form."},
+    "answer.bad": {
+        "de": "Die Antwort hat nicht die erwartete Form.",
+        "en": "The answer does not have the expected form.",
+    },
     "answer.choice": {"de": "Bitte eine Antwort auswählen.", "en": "Please select an answer."},
 }
 

@@ -30,9 +30,19 @@ FAMILIES: dict[str, dict[str, float]] = {
 
 #: unit → LaTeX (inside \mathrm{})
 _TEX = {
-    "N·m": r"N\,m", "N·mm": r"N\,mm", "kN·m": r"kN\,m", "m/s²": r"m/s^2", "cm/s²": r"cm/s^2",
-    "mm/s²": r"mm/s^2", "rad/s²": r"rad/s^2", "deg/s²": r"{}^{\circ}/s^2", "deg/s": r"{}^{\circ}/s",
-    "deg": r"{}^{\circ}", "kg·m²": r"kg\,m^2", "kg·cm²": r"kg\,cm^2", "kg·mm²": r"kg\,mm^2",
+    "N·m": r"N\,m",
+    "N·mm": r"N\,mm",
+    "kN·m": r"kN\,m",
+    "m/s²": r"m/s^2",
+    "cm/s²": r"cm/s^2",
+    "mm/s²": r"mm/s^2",
+    "rad/s²": r"rad/s^2",
+    "deg/s²": r"{}^{\circ}/s^2",
+    "deg/s": r"{}^{\circ}/s",
+    "deg": r"{}^{\circ}",
+    "kg·m²": r"kg\,m^2",
+    "kg·cm²": r"kg\,cm^2",
+    "kg·mm²": r"kg\,mm^2",
     "g·cm²": r"g\,cm^2",
 }
 
@@ -74,9 +84,23 @@ def unit_text(unit: str) -> str:
 
 _SEP = re.compile(r"(?<=[A-Za-z])\s*[*⋅•.· ]\s*(?=[A-Za-z])")
 _ALIASES = {
-    "Nm": "N·m", "Nmm": "N·mm", "kNm": "kN·m", "kgm²": "kg·m²", "kgcm²": "kg·cm²", "kgmm²": "kg·mm²",
-    "gcm²": "g·cm²", "°": "deg", "grad": "deg", "Grad": "deg", "degree": "deg", "degrees": "deg",
-    "°/s": "deg/s", "°/s²": "deg/s²", "grad/s": "deg/s", "grad/s²": "deg/s²", "Joule": "J",
+    "Nm": "N·m",
+    "Nmm": "N·mm",
+    "kNm": "kN·m",
+    "kgm²": "kg·m²",
+    "kgcm²": "kg·cm²",
+    "kgmm²": "kg·mm²",
+    "gcm²": "g·cm²",
+    "°": "deg",
+    "grad": "deg",
+    "Grad": "deg",
+    "degree": "deg",
+    "degrees": "deg",
+    "°/s": "deg/s",
+    "°/s²": "deg/s²",
+    "grad/s": "deg/s",
+    "grad/s²": "deg/s²",
+    "Joule": "J",
 }
 
 
@@ -92,17 +116,42 @@ def normalise_unit(text: str) -> str:
 
 
 _ALL_ALIASES = sorted(
-    {*(u for units in FAMILIES.values() for u in units if u), *_ALIASES,
-     "N m", "N*m", "N mm", "N*mm", "kg m²", "kg*m^2", "kg m^2", "m/s^2", "m/s2", "rad/s^2", "rad/s2",
-     "deg/s^2", "deg/s2", "kgm^2", "kg·m^2", "mm/s^2", "cm/s^2", "°/s^2"},
-    key=len, reverse=True,
+    {
+        *(u for units in FAMILIES.values() for u in units if u),
+        *_ALIASES,
+        "N m",
+        "N*m",
+        "N mm",
+        "N*mm",
+        "kg m²",
+        "kg*m^2",
+        "kg m^2",
+        "m/s^2",
+        "m/s2",
+        "rad/s^2",
+        "rad/s2",
+        "deg/s^2",
+        "deg/s2",
+        "kgm^2",
+        "kg·m^2",
+        "mm/s^2",
+        "cm/s^2",
+        "°/s^2",
+    },
+    key=len,
+    reverse=True,
 )
 
 
 # --- numbers -------------------------------------------------------------------------------------
 
-_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
-           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_BINOPS = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
 _NAMES = {"pi": math.pi, "π": math.pi, "e": math.e}
 _FUNCS = {"sqrt": math.sqrt}
 
@@ -110,8 +159,11 @@ _FUNCS = {"sqrt": math.sqrt}
 def _eval(node) -> float:
     if isinstance(node, ast.Expression):
         return _eval(node.body)
-    if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(
-            node.value, bool):
+    if (
+        isinstance(node, ast.Constant)
+        and isinstance(node.value, (int, float))
+        and not isinstance(node.value, bool)
+    ):
         return float(node.value)
     if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.UAdd, ast.USub)):
         v = _eval(node.operand)
@@ -123,8 +175,13 @@ def _eval(node) -> float:
         return _BINOPS[type(node.op)](a, b)
     if isinstance(node, ast.Name) and node.id in _NAMES:
         return _NAMES[node.id]
-    if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id in _FUNCS
-            and len(node.args) == 1 and not node.keywords):
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Name)
+        and node.func.id in _FUNCS
+        and len(node.args) == 1
+        and not node.keywords
+    ):
         return _FUNCS[node.func.id](_eval(node.args[0]))
     raise ValueError("not a number")
 

@@ -23,6 +23,19 @@ from app.dynamics.newton_euler import newton_euler
 from .kinematics import euler_moment, lecture_operation_counts
 
 
+def plain(obj):
+    """numpy arrays and scalars → lists and floats (for JSON; views such as R.T are not contiguous)."""
+    if isinstance(obj, dict):
+        return {k: plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
 def cuboid(m: float, w: float, l: float, h: float, omega=None, omegad=None) -> dict:
     """Tensors of a homogeneous cuboid (edges w, l, h along x, y, z; corner A at the origin)."""
     I_a = inertia.cuboid_inertia_corner(m, w, l, h)
@@ -32,8 +45,11 @@ def cuboid(m: float, w: float, l: float, h: float, omega=None, omegad=None) -> d
     moments_a, axes_a = inertia.principal_axes(I_a)
     moments_c, axes_c = inertia.principal_axes(I_c)
     out = {
-        "I_corner": I_a, "I_center": I_c, "u_c": u_c,
-        "steiner_term": steiner - I_c, "steiner": steiner,
+        "I_corner": I_a,
+        "I_center": I_c,
+        "u_c": u_c,
+        "steiner_term": steiner - I_c,
+        "steiner": steiner,
         "steiner_difference": float(np.abs(steiner - I_a).max()),
         "principal_corner": {"moments": moments_a, "axes": axes_a},
         "principal_center": {"moments": moments_c, "axes": axes_c},
@@ -43,11 +59,15 @@ def cuboid(m: float, w: float, l: float, h: float, omega=None, omegad=None) -> d
         w_ = np.asarray(omega, dtype=float)
         wd = np.zeros(3) if omegad is None else np.asarray(omegad, dtype=float)
         out["euler"] = {
-            "omega": w_, "omegad": wd, "I_omega": I_c @ w_, "I_omegad": I_c @ wd,
-            "gyroscopic": np.cross(w_, I_c @ w_), "n_c": euler_moment(I_c, w_, wd),
+            "omega": w_,
+            "omegad": wd,
+            "I_omega": I_c @ w_,
+            "I_omegad": I_c @ wd,
+            "gyroscopic": np.cross(w_, I_c @ w_),
+            "n_c": euler_moment(I_c, w_, wd),
             "angle_to_L": _angle(w_, I_c @ w_),
         }
-    return out
+    return plain(out)
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
@@ -74,12 +94,26 @@ def geometry(q, robot_id: str = "lecture-2link") -> dict:
         R, u = tr.R[i - 1], tr.u_next[i - 1]
         u_c = robot.links[i - 1].u_c
         u_c_prev = u + R @ u_c
-        links.append({
-            "i": i, "u_next": u, "u_c": u_c.copy(), "u_c_in_prev": u_c_prev, "rotated": R.T @ u_c_prev,
-            "R": R, "com_world": T[i][:3, :3] @ u_c + T[i][:3, 3],
-        })
-    return {"robot": robot.id, "q": q, "origins": [t[:3, 3] for t in T], "axes": [t[:3, :3] for t in T],
-            "links": links}
+        links.append(
+            {
+                "i": i,
+                "u_next": u,
+                "u_c": u_c.copy(),
+                "u_c_in_prev": u_c_prev,
+                "rotated": R.T @ u_c_prev,
+                "R": R,
+                "com_world": T[i][:3, :3] @ u_c + T[i][:3, 3],
+            }
+        )
+    return plain(
+        {
+            "robot": robot.id,
+            "q": q,
+            "origins": [t[:3, 3] for t in T],
+            "axes": [t[:3, :3] for t in T],
+            "links": links,
+        }
+    )
 
 
 def mass_matrix(q, qd=None, robot_id: str = "lecture-2link") -> dict:
@@ -88,13 +122,18 @@ def mass_matrix(q, qd=None, robot_id: str = "lecture-2link") -> dict:
     q = np.asarray(q, dtype=float)
     M = _mass_matrix(robot, q)
     vals, vecs = np.linalg.eigh(M)
-    out = {"robot": robot.id, "M": M, "eigenvalues": vals, "eigenvectors": vecs,
-           "positive_definite": bool(vals.min() > 0)}
+    out = {
+        "robot": robot.id,
+        "M": M,
+        "eigenvalues": vals,
+        "eigenvectors": vecs,
+        "positive_definite": bool(vals.min() > 0),
+    }
     if qd is not None:
         qd = np.asarray(qd, dtype=float)
         out["qd"] = qd
         out["e_kin"] = 0.5 * float(qd @ M @ qd)
-    return out
+    return plain(out)
 
 
 def opcounts(n_max: int = 12) -> list[dict]:
@@ -102,6 +141,12 @@ def opcounts(n_max: int = 12) -> list[dict]:
     rows = []
     for n in range(1, n_max + 1):
         c = lecture_operation_counts(n)
-        rows.append({"n": n, **c, "ratio_mul": c["lagrange_mul"] / c["ne_mul"],
-                     "ratio_add": c["lagrange_add"] / c["ne_add"]})
+        rows.append(
+            {
+                "n": n,
+                **c,
+                "ratio_mul": c["lagrange_mul"] / c["ne_mul"],
+                "ratio_add": c["lagrange_add"] / c["ne_add"],
+            }
+        )
     return rows

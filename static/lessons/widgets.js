@@ -209,8 +209,7 @@ function rotatingFrame(root, cfg, { lang, ui }) {
       ["{}^A\\dot{\\vec v}_q", terms.total],
     ];
     read.replaceChildren(...rows.map(([lab, vec]) => h("tr", {}, tex(h("th"), lab),
-      cellValue(h("td", { class: "num", text: `(${fmt(vec[0], 2)}; ${fmt(vec[1], 2)})` }), vec))));
-    read.append(h("tr", {}, h("th", { text: "m/s²" }), h("td")));
+      cellValue(h("td", { class: "num", text: `(${fmt(vec[0], 2)}; ${fmt(vec[1], 2)}) m/s²` }), vec))));
   };
   const state = () => {
     const om = w.value;
@@ -271,7 +270,7 @@ function cuboidWidget(root, cfg, { lang }) {
   const matBlock = (key, label, M, note = "") => {
     const box = h("div", { class: "matrix-block", "data-matrix": key });
     cellValue(box, M);
-    box.append(tex(h("div"), `${label} = ${texMatrix(M, lang)}\\,\\mathrm{kg\\,m^2}`, true));
+    box.append(tex(h("div"), `${label} = ${texMatrix(M, lang, 2)}\\,\\mathrm{kg\\,m^2}`, true));
     if (note) box.append(h("p", { class: "hint", text: note }));
     return box;
   };
@@ -343,16 +342,20 @@ function geometryWidget(root, cfg, { lang }) {
   const get = latest((b) => api("/api/lessons/widgets/geometry", b));
   const P = (p) => [p[0], -p[1]];
   const line = (a, b, c, wdt = 0.05, dash = "") => s("line", { x1: P(a)[0], y1: P(a)[1], x2: P(b)[0], y2: P(b)[1], stroke: c, "stroke-width": wdt, "stroke-linecap": "round", "stroke-dasharray": dash });
-  const vec = (a, b, c, label) => {
+  const vec = (a, b, c, label, off = 0) => {
     const g = s("g");
-    const [x1, y1] = P(a), [x2, y2] = P(b);
+    let [x1, y1] = P(a), [x2, y2] = P(b);
     const dx = x2 - x1, dy = y2 - y1, len = Math.hypot(dx, dy);
+    if (len > 1e-9 && off) { // draw side by side: the lecture arm's vectors are collinear
+      const nx = -dy / len * off, ny = dx / len * off;
+      x1 += nx; x2 += nx; y1 += ny; y2 += ny;
+    }
     g.append(s("line", { x1, y1, x2, y2, stroke: c, "stroke-width": 0.035 }));
     if (len > 0.05) {
       const ux = dx / len, uy = dy / len, hs = 0.12;
       g.append(s("polygon", { points: `${x2},${y2} ${x2 - ux * hs - uy * hs * 0.5},${y2 - uy * hs + ux * hs * 0.5} ${x2 - ux * hs + uy * hs * 0.5},${y2 - uy * hs - ux * hs * 0.5}`, fill: c }));
     }
-    g.append(s("text", { x: (x1 + x2) / 2 + 0.06, y: (y1 + y2) / 2 - 0.06, fill: c, "font-size": 0.17, "font-weight": 700, text: label }));
+    g.append(s("text", { x: (x1 + x2) / 2 + (off < 0 ? -0.5 : 0.08), y: (y1 + y2) / 2, fill: c, "font-size": 0.17, "font-weight": 700, text: label }));
     return g;
   };
   const update = async () => {
@@ -384,9 +387,9 @@ function geometryWidget(root, cfg, { lang }) {
       const [cx, cy] = P(C);
       svg.append(s("circle", { cx, cy, r: 0.07, fill: "#222" }));
     }
-    svg.append(vec(O[1], O[2], COLORS.inertial, "¹u₂"));
-    svg.append(vec(O[2], C2, COLORS.coriolis, "²u_C2"));
-    svg.append(vec(O[1], C2, COLORS.tool, "¹u_C2"));
+    svg.append(vec(O[1], O[2], COLORS.inertial, "¹u₂", 0.14));
+    svg.append(vec(O[2], C2, COLORS.coriolis, "²u_C2", 0.14));
+    svg.append(vec(O[1], C2, COLORS.tool, "¹u_C2", -0.14));
     const rows = [
       ["{}^1\\vec u_2", l2.u_next, "{1}"],
       ["{}^2\\vec u_{C_2}", l2.u_c, "{2}"],
@@ -435,7 +438,7 @@ function eulerWidget(root, cfg, { lang }) {
     }
     if (!d) return;
     const e = d.euler;
-    const k = 70 / Math.max(dims.w, dims.l, dims.h);
+    const k = 95 / Math.max(dims.w, dims.l, dims.h);
     const P = (p) => iso(p, k, 210, 175);
     svg.replaceChildren();
     const hw = dims.w / 2, hl = dims.l / 2, hh = dims.h / 2;
@@ -450,7 +453,7 @@ function eulerWidget(root, cfg, { lang }) {
       const [x2, y2] = P(v.map((t) => (t / n) * len));
       svg.append(arrow(ox, oy, x2, y2, color, 3, label));
     };
-    const span = Math.max(dims.w, dims.l, dims.h) * 1.3;
+    const span = Math.max(dims.w, dims.l, dims.h) * 1.05;
     if (mag.value > 0) {
       draw(e.omega, COLORS.total, "ω", span);
       draw(e.I_omega, COLORS.inertial, "L = ᶜI ω", span * 0.9);
@@ -492,14 +495,18 @@ function massMatrixWidget(root, cfg, { lang }) {
     }
     if (!d) return;
     svg.replaceChildren();
-    for (let x = -3; x <= 3; x += 1) {
-      svg.append(s("line", { x1: x, y1: -3.2, x2: x, y2: 3.2, stroke: x ? "#e3e7ec" : "#aeb7c2", "stroke-width": 0.02 }));
-      svg.append(s("line", { x1: -3.2, y1: x, x2: 3.2, y2: x, stroke: x ? "#e3e7ec" : "#aeb7c2", "stroke-width": 0.02 }));
-    }
-    svg.append(s("text", { x: 2.6, y: -0.1, "font-size": 0.25, text: "θ̇₁" }), s("text", { x: 0.1, y: -3.0, "font-size": 0.25, text: "θ̇₂" }));
-    // level set θ̇ᵀMθ̇ = 2 e_kin: semi-axes √(2e/λ) along the eigenvectors
+    // level set θ̇ᵀMθ̇ = 2 e_kin: semi-axes √(2e/λ) along the eigenvectors; the view fits the ellipse
     const ek = Math.max(d.e_kin, 1e-9);
     const [l1, l2] = d.eigenvalues, V = d.eigenvectors;
+    const R = Math.max(3, 1.12 * Math.sqrt((2 * ek) / Math.min(l1, l2)));
+    const fs = R / 13;
+    svg.setAttribute("viewBox", `${-R} ${-R} ${2 * R} ${2 * R}`);
+    const step = R > 12 ? 5 : R > 6 ? 2 : 1;
+    for (let x = -Math.floor(R / step) * step; x <= R; x += step) {
+      svg.append(s("line", { x1: x, y1: -R, x2: x, y2: R, stroke: x ? "#e3e7ec" : "#aeb7c2", "stroke-width": R / 160 }));
+      svg.append(s("line", { x1: -R, y1: x, x2: R, y2: x, stroke: x ? "#e3e7ec" : "#aeb7c2", "stroke-width": R / 160 }));
+    }
+    svg.append(s("text", { x: R * 0.82, y: -fs * 0.4, "font-size": fs, text: "θ̇₁" }), s("text", { x: fs * 0.4, y: -R * 0.88, "font-size": fs, text: "θ̇₂" }));
     const pts = [];
     for (let k = 0; k <= 96; k++) {
       const a = (2 * Math.PI * k) / 96;
@@ -507,8 +514,8 @@ function massMatrixWidget(root, cfg, { lang }) {
       const x = V[0][0] * u1 + V[0][1] * u2, y = V[1][0] * u1 + V[1][1] * u2;
       pts.push(`${x},${-y}`);
     }
-    svg.append(s("polygon", { points: pts.join(" "), fill: "rgba(31,119,180,0.12)", stroke: COLORS.inertial, "stroke-width": 0.04 }));
-    svg.append(s("circle", { cx: qd[0], cy: -qd[1], r: 0.09, fill: COLORS.friction }));
+    svg.append(s("polygon", { points: pts.join(" "), fill: "rgba(31,119,180,0.12)", stroke: COLORS.inertial, "stroke-width": R / 75 }));
+    svg.append(s("circle", { cx: qd[0], cy: -qd[1], r: R / 34, fill: COLORS.friction }));
     const M = d.M;
     out.replaceChildren(
       cellValue(tex(h("div", { class: "matrix-block", "data-matrix": "M" }), `M(\\vec\\theta) = ${texMatrix(M, lang)}\\,\\mathrm{kg\\,m^2}`, true), M),
@@ -540,7 +547,7 @@ function opcountsWidget(root, cfg, { lang }) {
     svg.replaceChildren();
     for (let e = 1; e <= 6; e++) {
       svg.append(s("line", { x1: 60, x2: 490, y1: Y(10 ** e), y2: Y(10 ** e), stroke: "#e3e7ec" }));
-      svg.append(s("text", { x: 52, y: Y(10 ** e) + 4, "text-anchor": "end", "font-size": 11, fill: "#4f5866", text: `10^${e}` }));
+      svg.append(s("text", { x: 52, y: Y(10 ** e) + 4, "text-anchor": "end", "font-size": 11, fill: "#4f5866", text: `10${"⁰¹²³⁴⁵⁶⁷⁸⁹"[e]}` }));
     }
     for (let k = 1; k <= 12; k++) svg.append(s("text", { x: X(k), y: 308, "text-anchor": "middle", "font-size": 11, fill: "#4f5866", text: String(k) }));
     for (const key of Object.keys(names)) {
