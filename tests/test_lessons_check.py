@@ -62,7 +62,7 @@ def test_a_wrong_moment_balance_is_found_in_the_backward_pass(tmp_path, capsys):
 
 def test_a_wrong_prismatic_step_is_found(tmp_path, capsys):
     src = (FIX / "forward_step_ref.py").read_text()
-    planted = src.replace("+ 2 * np.cross(w_in, qd * e_z))", "+ np.cross(w_in, qd * e_z))")
+    planted = src.replace("+ 2 * np.cross(w_in, qd * e_z)", "+ np.cross(w_in, qd * e_z)")
     assert planted != src
     (tmp_path / "step.py").write_text(planted)
     code, rep = run(capsys, "forward-step", tmp_path / "step.py")
