@@ -77,7 +77,7 @@ def start_server(port: int) -> subprocess.Popen:
 
 def pct(values: list[float], p: float) -> float:
     v = sorted(values)
-    return v[min(len(v) - 1, int(round(p / 100 * (len(v) - 1))))]
+    return v[min(len(v) - 1, round(p / 100 * (len(v) - 1)))]
 
 
 async def headless_viewer(port: int, sid: str, stop: asyncio.Event) -> None:

@@ -60,7 +60,7 @@ def test_the_steps_are_those_of_the_lecture_in_order(case):
 
 
 def test_results_equal_the_trace(case):
-    robot, q, qd, qdd, trace, recs = case
+    _robot, _q, _qd, _qdd, trace, recs = case
     for r in recs:
         i = r["index"]
         if r["pass"] == "forward":
@@ -77,7 +77,7 @@ def _inputs(r):
 
 def test_inputs_reproduce_each_result(case):
     """Recompute every equation from the inputs it shows, so the page never shows wrong inputs."""
-    robot, *_, recs = case
+    _robot, *_, recs = case
     X = np.cross
     for r in recs:
         v, kind, joint = _inputs(r), r["quantity"], r["joint"]
@@ -153,7 +153,7 @@ def test_lecture_example_symbols_match_the_trace():
 
 
 def test_exports_round_trip(case):
-    robot, q, qd, qdd, trace, _ = case
+    robot, _q, _qd, _qdd, trace, _ = case
     steps = trace.steps
     back = from_csv(to_csv(steps))
     assert [(s["pass"], s["index"]) for s in back] == [(s["pass"], s["index"]) for s in steps]
