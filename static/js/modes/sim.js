@@ -16,13 +16,14 @@
 // (data-status: ready|playing|paused|error), [data-sim="drift"] (data-value: relative drift),
 // [data-sim="error"], the plots' data-points / data-series (see shared/plot.js).
 
-import { addStrings, t, getLang, apply as applyI18n } from "../i18n.js";
+import { t, getLang, apply as applyI18n } from "../i18n.js";
+import { registerStrings } from "./shared/strings.js";
 import { parseNumber } from "../format.js";
 import { tex } from "../math.js";
 import { el, tr, ensureModesCss, sci, sig } from "./shared/dom.js";
 import { TimePlot } from "./shared/plot.js";
 
-addStrings({
+const stringsReady = registerStrings({
   en: {
     "sim.title": "Simulation: the direct problem",
     "sim.intro": "The torques τ(t) are given; equation (8.1) is solved for q̈ and integrated in time on the server: q(t), q̇(t), q̈(t).",
@@ -170,6 +171,7 @@ let mode = null;
 
 export async function activate(api, panel) {
   ensureModesCss();
+  await stringsReady;
   deactivate();
   mode = new SimMode(api, panel);
   mode.start();
