@@ -191,7 +191,8 @@ function showResult(card, view, res, ui) {
     const r = res.fields?.[row.dataset.key];
     row.classList.toggle("wrong", Boolean(r && !r.correct));
     row.classList.toggle("right", Boolean(r && r.correct));
-    row.querySelector(".field-msg").textContent = r && !r.correct ? r.message : "";
+    // one field: its message is already the feedback line; several: say which one is off and how
+    row.querySelector(".field-msg").textContent = r && !r.correct && view.fields.length > 1 ? r.message : "";
   }
   const hints = card.querySelector(".hints");
   hints.innerHTML = "";
@@ -206,10 +207,11 @@ function showResult(card, view, res, ui) {
     sol.append(el("div", { class: "solution-text", html: res.solution }));
     if (res.reference?.length) {
       const ref = el("p", { class: "reference" }, el("strong", { text: `${ui["ex.reference"]}: ` }));
-      for (const r of res.reference) {
-        if (r.tex) ref.append(texSpan(`${r.label} = ${r.tex}`), " ");
-        else ref.append(el("span", { class: "ref-item", html: r.html }), " ");
-      }
+      res.reference.forEach((r, k) => {
+        if (k) ref.append(";  ");
+        if (r.tex) ref.append(texSpan(`${r.label} = ${r.tex}`));
+        else ref.append(el("span", { class: "ref-item", html: r.html }));
+      });
       sol.append(ref);
     }
     if (res.stepper) {
@@ -263,7 +265,7 @@ export function renderExercise(view, ctx) {
     el("div", { class: "prompt", html: view.prompt }),
     form,
     el("div", { class: "feedback", role: "status", "aria-live": "polite" }),
-    el("ol", { class: "hints", hidden: true }),
+    el("ul", { class: "hints", hidden: true }),
     el("div", { class: "solution", hidden: true }),
   );
 

@@ -1,0 +1,145 @@
+"""A lesson in a real browser (Playwright + Debian's chromium): open it, switch the language, answer an
+exercise wrongly and then rightly, reload and find the progress kept, export and import it.
+
+Screenshots go to test-artifacts/ (git-ignored)."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.browser
+
+ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
+
+# The server (``python -m app serve --port P`` on a free 127.0.0.1 port), chromium and a context with the
+# 3D viewer stubbed come from tests/browser/conftest.py: ``base_url``, ``browser``, ``context``.
+
+
+LAB_STUB = (
+    "<!doctype html><body style='margin:0;font:14px system-ui;color:#667'>lab stubbed in this test</body>"
+)
+
+
+def _stub_lab(context):
+    """The lab pages in the lessons' iframes are the lab's own business (and tested there)."""
+    context.route(
+        re.compile(r"/lab/[\w.-]+\?"),
+        lambda route: route.fulfill(status=200, content_type="text/html", body=LAB_STUB),
+    )
+
+
+def _ready(page):
+    page.wait_for_function("window.__lessons && window.__lessons.ready === true", timeout=20000)
+
+
+def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
+    from app.lessons import content, exercises
+
+    ARTIFACTS.mkdir(exist_ok=True)
+    server = base_url
+    _stub_lab(context)
+    page = context.new_page()
+    page.set_viewport_size({"width": 1280, "height": 900})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(f"{server}/lessons/dynamic-model?lang=de", wait_until="domcontentloaded")
+    _ready(page)
+    assert page.locator("h1#lesson-title").inner_text() == "Wozu das dynamische Modell?"
+    assert page.locator(".lesson-body .katex").count() > 20, "KaTeX rendered the lecture's equations offline"
+    page.screenshot(path=str(ARTIFACTS / "lessons-1-de.png"))
+
+    # language switch: the page comes back in English, the choice is remembered
+    page.click("[data-lang-button=en]")
+    page.wait_for_url("**lang=en**")
+    _ready(page)
+    assert page.locator("h1#lesson-title").inner_text() == "What is the dynamic model for?"
+    assert page.evaluate("localStorage.getItem('robodyn.lang')") == "en"
+
+    # the exercise: numbers from this browser's seed, checked on the server
+    seed = page.locator("#seed-value").inner_text()
+    spec = content.get_lesson("dynamic-model").exercise("gravity-torque")
+    ref = float(exercises.make_instance(spec, seed).fields[0].reference)  # N·m
+    card = page.locator("#ex-gravity-torque")
+    card.scroll_into_view_if_needed()
+    card.locator("input[data-field=answer]").fill(f"{ref + 3:.4f}")
+    card.locator("button.check").click()
+    page.wait_for_function("document.querySelector('#ex-gravity-torque').dataset.state === 'wrong'")
+    assert card.locator(".feedback").get_attribute("data-status") == "wrong"
+    assert card.locator(".hints li").count() == 1
+    assert card.locator(".solution").is_hidden()
+    card.screenshot(path=str(ARTIFACTS / "lessons-2-wrong.png"))
+
+    card.locator("input[data-field=answer]").fill(f"{ref * 1000:.1f}")  # right, in N·mm
+    card.locator("select[data-unit=answer]").select_option("N·mm")
+    card.locator("button.check").click()
+    page.wait_for_function("document.querySelector('#ex-gravity-torque').dataset.state === 'solved'")
+    assert card.locator(".feedback").get_attribute("data-status") == "correct"
+    assert card.locator(".solution").is_visible() and card.locator(".solution .katex").count() > 0
+    card.screenshot(path=str(ARTIFACTS / "lessons-3-right.png"))
+
+    # reload: nothing lost
+    page.reload()
+    _ready(page)
+    card = page.locator("#ex-gravity-torque")
+    page.wait_for_function(
+        "document.querySelector('#ex-gravity-torque .feedback').dataset.status === 'correct'"
+    )
+    assert card.get_attribute("data-state") == "solved"
+    assert card.locator("select[data-unit=answer]").input_value() == "N·mm"
+    assert page.locator("#seed-value").inner_text() == seed
+    assert page.locator("#progress-badge").text_content().startswith("1 of 4")
+    card.scroll_into_view_if_needed()
+    page.screenshot(path=str(ARTIFACTS / "lessons-4-reloaded.png"))
+
+    # export → wipe → import
+    with page.expect_download() as dl:
+        page.click("#progress-export")
+    saved = tmp_path / "progress.json"
+    dl.value.save_as(saved)
+    data = json.loads(saved.read_text())
+    assert data["seed"] == seed and data["records"][f"{seed}|dynamic-model/gravity-torque"]["solved"] is True
+    page.evaluate("localStorage.removeItem('robodyn.lessons.v1')")
+    page.reload()
+    _ready(page)
+    assert page.locator("#ex-gravity-torque").get_attribute("data-state") == "open"
+    page.set_input_files("#progress-import", str(saved))
+    page.wait_for_function("document.querySelector('#ex-gravity-torque')?.dataset.state === 'solved'")
+    assert page.locator("#seed-value").inner_text() == seed
+
+    # the lesson list shows it too
+    page.goto(f"{server}/lessons")
+    page.wait_for_selector("li[data-lesson=dynamic-model] .progress:text('1 of 4')")
+    page.screenshot(path=str(ARTIFACTS / "lessons-5-index.png"), full_page=True)
+    assert not errors, errors
+
+
+def test_newton_euler_solution_opens_the_stepper_where_the_answer_differs(base_url, context):
+    from app.lessons import content, exercises
+
+    _stub_lab(context)
+    page = context.new_page()
+    page.goto(f"{base_url}/lessons/two-link-example?lang=en", wait_until="domcontentloaded")
+    _ready(page)
+    seed = page.locator("#seed-value").inner_text()
+    inst = exercises.make_instance(content.get_lesson("two-link-example").exercise("slide-vd1"), seed)
+    right, _ = (f.reference for f in inst.fields)
+    card = page.locator("#ex-slide-vd1")
+    card.scroll_into_view_if_needed()
+    boxes = card.locator("input[data-field='forward.vd.1']")
+    for k in range(3):
+        boxes.nth(k).fill(f"{right[k]:.6f}")
+    for k in range(3):  # ¹v̇_C1 left wrong
+        card.locator("input[data-field='forward.vd_c.1']").nth(k).fill("0")
+    page.on("dialog", lambda d: d.accept())
+    card.locator("button.check").click()
+    page.wait_for_function("document.querySelector('#ex-slide-vd1').dataset.state === 'wrong'")
+    card.locator("button.give-up").click()
+    page.wait_for_selector("#ex-slide-vd1 a.stepper-link")
+    href = card.locator("a.stepper-link").get_attribute("href")
+    assert "mode=ne" in href and "step=forward.vd_c.1" in href
+    assert card.locator(".field-row[data-key='forward.vd.1']").get_attribute("class").count("right") == 1
+    card.screenshot(path=str(ARTIFACTS / "lessons-6-stepper-link.png"))
