@@ -73,7 +73,7 @@ def _figure(kind: str, args: dict[str, str], caption: str, lang: str, figures: l
             extra.update(mode="ne", step=step)
         src = lab_url(robot, st, lang=lang, embed=True, extra=extra)
         link = lab_url(robot, st, lang=lang, extra=extra)
-        height = int(args.get("height", 460 if kind == "lab" else 560))
+        height = int(args.get("height", 460 if kind == "lab" else 780))
         figures.append({"kind": kind, "url": src, "link": link, "robot": rid})
         return (
             f'<figure class="lesson-figure lab-figure" id="fig-{n}">'
