@@ -8,12 +8,12 @@ websocket path, and on connect the viser client is attached to that session's sc
 
 from __future__ import annotations
 
-import asyncio
 import logging
 import threading
 from importlib.resources import files
 from urllib.parse import urlsplit
 
+import anyio
 import msgspec
 import viser
 import websockets
@@ -26,6 +26,15 @@ log = logging.getLogger("robodyn.viewer")
 
 #: client → server message types that must never reach viser (public share tunnel)
 BLOCKED_MESSAGES = {"ShareUrlRequest", "ShareUrlDisconnect"}
+
+
+def forward_allowed(data: bytes) -> bool:
+    """Whether a client → viser message may pass the proxy: a viser message, not a share-URL request."""
+    try:
+        kind = msgspec.msgpack.decode(data).get("type")
+    except Exception:
+        return False
+    return isinstance(kind, str) and kind not in BLOCKED_MESSAGES
 
 
 class ViewerHost:
@@ -123,42 +132,42 @@ def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
             return
         await ws.accept(subprotocol=proto)
 
-        async def client_to_viser():
-            while True:
-                msg = await ws.receive()
-                if msg["type"] == "websocket.disconnect":
-                    return
-                data = msg.get("bytes")
-                if data is None:
-                    continue
-                try:
-                    kind = msgspec.msgpack.decode(data).get("type")
-                except Exception:
-                    continue  # not a viser message: drop it
-                if kind in BLOCKED_MESSAGES:
-                    continue
-                await upstream.send(data)
-
-        async def viser_to_client():
-            async for data in upstream:
-                if isinstance(data, bytes):
-                    await ws.send_bytes(data)
-                else:
-                    await ws.send_text(data)
-
-        tasks = [asyncio.create_task(client_to_viser()), asyncio.create_task(viser_to_client())]
-        try:
-            await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
-        except (WebSocketDisconnect, websockets.exceptions.ConnectionClosed):
-            pass
-        finally:
-            for t in tasks:
-                t.cancel()
-            await asyncio.gather(*tasks, return_exceptions=True)
-            await upstream.close()
+        async def client_to_viser(tg):
             try:
-                await ws.close()
-            except RuntimeError:
+                while True:
+                    msg = await ws.receive()
+                    if msg["type"] == "websocket.disconnect":
+                        return
+                    data = msg.get("bytes")
+                    if data is not None and forward_allowed(data):
+                        await upstream.send(data)
+            except (WebSocketDisconnect, websockets.exceptions.ConnectionClosed):
                 pass
+            finally:
+                tg.cancel_scope.cancel()
+
+        async def viser_to_client(tg):
+            try:
+                async for data in upstream:
+                    if isinstance(data, bytes):
+                        await ws.send_bytes(data)
+                    else:
+                        await ws.send_text(data)
+            except (WebSocketDisconnect, RuntimeError, websockets.exceptions.ConnectionClosed):
+                pass
+            finally:
+                tg.cancel_scope.cancel()
+
+        try:
+            async with anyio.create_task_group() as tg:
+                tg.start_soon(client_to_viser, tg)
+                tg.start_soon(viser_to_client, tg)
+        finally:
+            with anyio.CancelScope(shield=True):
+                await upstream.close()
+                try:
+                    await ws.close()
+                except RuntimeError:
+                    pass
 
     return router
