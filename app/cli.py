@@ -43,6 +43,11 @@ def _demo(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["check"]:  # python -m app check <exercise> <file.py> [options]: app/check.py
+        from app.check import main as check_main
+
+        return check_main(argv[1:])
     parser = argparse.ArgumentParser(prog="robodyn", description="RoboDyn Lab")
     sub = parser.add_subparsers(dest="cmd")
     s = sub.add_parser("serve", help="start the web app")
@@ -51,6 +56,7 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--open", action="store_true", help="open a browser")
     s.add_argument("--no-viewer", action="store_true", help="do not start the 3D viewer")
     s.add_argument("--log-level", default="warning")
+    sub.add_parser("check", help="check a programming exercise: check <exercise> <file.py>")
     d = sub.add_parser("demo", help="print the torque decomposition for a robot")
     d.add_argument("robot", nargs="?", default="lecture-2link")
     args = parser.parse_args(argv)
