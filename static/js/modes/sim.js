@@ -14,7 +14,8 @@
 //
 // Test hooks: [data-sim="t"] (data-value: simulated time in s), [data-sim="status"]
 // (data-status: ready|playing|paused|error), [data-sim="drift"] (data-value: relative drift),
-// [data-sim="error"], the plots' data-points / data-series (see shared/plot.js).
+// [data-sim="error"], the plots' data-points / data-series (see shared/plot.js); on the panel
+// data-sim-ready (the first reply arrived) and data-sim-pending (a command's reply is awaited).
 
 import { t, getLang, apply as applyI18n } from "../i18n.js";
 import { registerStrings } from "./shared/strings.js";
@@ -292,6 +293,8 @@ class SimMode {
     const P = this.panel;
     P.replaceChildren();
     P.classList.add("mode-sim-panel");
+    delete P.dataset.simReady;
+    delete P.dataset.simPending;
 
     const head = el("div", { class: "mode-head" }, tr("h2", "sim.title", t), tr("p", "sim.intro", t, { class: "hint" }));
 
@@ -591,7 +594,13 @@ class SimMode {
   command(action, extra = {}) {
     const seq = this.api.send({ type: "sim", action, ...extra });
     this.gate = seq;
+    this.panel.dataset.simPending = action; // test hook: the reply to the newest command is awaited
     return seq;
+  }
+
+  ungate() {
+    this.gate = null;
+    delete this.panel.dataset.simPending;
   }
 
   source() {
@@ -693,8 +702,9 @@ class SimMode {
   onReply(msg) {
     if (msg.stopped) return;
     if (msg.seq !== this.gate) return; // an older command's reply: its state is out of date
-    this.gate = null;
+    this.ungate();
     this.sample(msg);
+    this.panel.dataset.simReady = "1";
   }
 
   onFrame(msg) {
@@ -704,7 +714,7 @@ class SimMode {
 
   onError(msg) {
     // errors reach a mode when their seq is null or one of the mode's own commands
-    if (msg.seq === this.gate) this.gate = null;
+    if (msg.seq === this.gate) this.ungate();
     this.playing = false;
     this.configured = false; // Play configures again from the state shown
     this.status = "error";

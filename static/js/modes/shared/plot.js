@@ -143,7 +143,7 @@ export class TimePlot {
     const w = Math.max(120, Math.round(svg.clientWidth || 320));
     const h = Math.max(80, Math.round(svg.clientHeight || 160));
     svg.setAttribute("viewBox", `0 0 ${w} ${h}`);
-    const m = { l: 52, r: 10, t: 8, b: 22 };
+    const m = { l: 52, r: 10, t: 16, b: 20 }; // the unit and "t [s]" sit in the top margin
     const pw = w - m.l - m.r;
     const ph = h - m.t - m.b;
     const data = this.data;
@@ -198,13 +198,13 @@ export class TimePlot {
       if (tv < tStart - 1e-9) continue;
       const x = X(tv);
       g.push(svgEl("line", { x1: x, x2: x, y1: m.t, y2: m.t + ph, class: "tp-grid" }));
-      const tx = svgEl("text", { x, y: h - 6, class: "tp-tick", "text-anchor": "middle" });
+      const tx = svgEl("text", { x, y: h - 5, class: "tp-tick", "text-anchor": "middle" });
       tx.textContent = `${tickText(tv, 1)}`;
       g.push(tx);
     }
-    const unit = svgEl("text", { x: m.l + 4, y: m.t + 11, class: "tp-unit" });
-    unit.textContent = this.unit;
-    const tlabel = svgEl("text", { x: w - m.r - 2, y: m.t + ph - 4, class: "tp-unit", "text-anchor": "end" });
+    const unit = svgEl("text", { x: m.l - 5, y: m.t - 5, class: "tp-unit", "text-anchor": "end" });
+    unit.textContent = this.unit ? `[${this.unit}]` : "";
+    const tlabel = svgEl("text", { x: w - m.r, y: m.t - 5, class: "tp-unit", "text-anchor": "end" });
     tlabel.textContent = "t [s]";
     g.push(svgEl("rect", { x: m.l, y: m.t, width: pw, height: ph, class: "tp-frame" }));
     for (const r of this.refLines) {
