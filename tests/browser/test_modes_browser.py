@@ -1,0 +1,313 @@
+"""Lab modes Simulation and Lagrange, and the comparison page, in a real browser (Chromium +
+Playwright) against the real server. Contract: docs/LAB_PROTOCOL.md ("Simulation mode"),
+../shared/ARCHITECTURE.md (/lagrange, /api/opcounts).
+
+Hooks used (see static/js/modes/*.js): [data-sim="t"|"status"|"drift"|"error"], the plots'
+data-points/data-series, the panel's data-sim-ready/data-sim-pending; [data-lg-math], [data-lg],
+[data-ne], [data-lg-state], [data-lg-refusal]; on /compare #cmp-table rows and [data-ratio]."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+
+from .helpers import open_lab, slider
+
+pytestmark = pytest.mark.browser
+
+LECTURE_NE_MUL_6 = 126 * 6 - 99
+LECTURE_LA_MUL_6 = 32 * 6**4 + 86 * 6**3 + 171 * 6**2 + 53 * 6 - 128
+
+
+# ---- simulation -----------------------------------------------------------------------------------
+def sim_ready(page, timeout: float = 15_000) -> None:
+    """The sim panel is built and the reply to the newest command has arrived."""
+    page.wait_for_selector("#mode-sim[data-sim-ready]:not([data-sim-pending])", timeout=timeout)
+
+
+def sim_time(page) -> float:
+    return float(page.locator('[data-sim="t"]').get_attribute("data-value"))
+
+
+def wait_sim_time(page, t: float, timeout: float = 15_000) -> None:
+    page.wait_for_function(
+        "t => Number(document.querySelector('[data-sim=\"t\"]').dataset.value) >= t",
+        arg=t, polling=50, timeout=timeout,
+    )
+
+
+def q_sliders(page, n: int) -> list[float]:
+    return [float(slider(page, "q", i).input_value()) for i in range(n)]
+
+
+def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
+    open_lab(page, "/lab/pendulum?mode=sim&q=0&qd=0&fr=0")
+    sim_ready(page)
+    assert page.locator('[data-sim-setting="source"]').input_value() == "zero"
+    assert not page.locator('[data-sim-setting="friction_on"]').is_checked(), "fr=0 of the link"
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "ready"
+    page.select_option('[data-sim-setting="speed"]', "2")  # simulated time runs at 2× wall time
+    page.click('[data-sim-action="play"]')
+    wait_sim_time(page, 1.6)
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "playing"
+
+    # the three plots show data: ~30 frames per second for 0.8 s of wall time
+    for plot in ("q", "tau", "energy"):
+        svg = page.locator(f'[data-plot="{plot}"] svg')
+        assert int(svg.get_attribute("data-points")) >= 15, plot
+    page.wait_for_function(
+        "() => Number(document.querySelector('[data-plot=\"energy\"] path[data-series=\"total\"]')"
+        "?.dataset.count) >= 15", polling=50, timeout=5_000,
+    )
+    for key in ("kinetic", "potential", "total", "friction_loss", "work_in"):
+        assert int(page.locator(f'[data-plot="energy"] path[data-series="{key}"]').get_attribute("data-count")) >= 15
+    for key in ("applied", "inertial", "coriolis", "gravity", "friction"):
+        assert int(page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("data-count")) >= 15
+    # the part colours of static/parts.json
+    parts = json.loads(page.evaluate("fetch('/static/parts.json').then(r => r.text())"))
+    for key in ("inertial", "coriolis", "gravity", "friction"):
+        colour = page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("stroke")
+        assert colour == parts["colors"][key], key
+
+    # the pendulum swings (from the horizontal down through −90° towards −180° and back): the curve of
+    # q spans most of the plot's height, and the slider shows the simulation's newest value
+    ys = page.eval_on_selector(
+        '[data-plot="q"] path[data-series="q0"]',
+        "p => p.getAttribute('d').split(/[ML]/).filter(Boolean).map(s => Number(s.split(',')[1]))",
+    )
+    assert max(ys) - min(ys) > 60, "q(t) swings"
+    last_q = float(page.locator('[data-plot="q"] path[data-series="q0"]').get_attribute("data-last"))
+    assert -181 < last_q < 1, "degrees, between the two horizontals"
+
+    # τ = 0, no friction: the total stays flat and the page says so
+    drift = page.locator('[data-sim="drift"]')
+    value = float(drift.get_attribute("data-value"))
+    assert 0 <= value < 1e-6, f"relative drift of the total energy {value}"
+    line = page.locator(".drift-line")
+    assert line.get_attribute("data-verdict") == "flat"
+    assert "total energy" in line.inner_text()
+    assert "must stay constant" in page.locator(".drift-note").inner_text()
+    shot(page, "pendulum")
+
+    # semi-implicit Euler at 5 ms: the drift becomes visible (but stays bounded)
+    page.click('[data-method="semi-implicit-euler"]')
+    page.select_option('[data-sim-setting="dt"]', "0.005")
+    t0 = sim_time(page)
+    wait_sim_time(page, t0 + 1.0)
+    value_euler = float(drift.get_attribute("data-value"))
+    assert value_euler > value and value_euler < 0.2
+    assert sim_time(page) > t0, "the run carried on through the new settings (time offset)"
+
+    # paused, the slider shows the simulation's last state (the legend's value of q₁, in degrees)
+    page.click('[data-sim-action="pause"]')
+    sim_ready(page)
+    legend = page.locator('[data-plot="q"] [data-series="q0"] .tplot-value').inner_text()
+    shown_deg = float(legend.strip("= °").replace("\u2212", "-"))
+    assert math.degrees(q_sliders(page, 1)[0]) == pytest.approx(shown_deg, abs=0.06)
+    assert not page.js_errors
+
+
+def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
+    q0 = [0.4, 0.6, -0.3]
+    open_lab(page, "/lab/planar-3r?mode=sim&q=0.4,0.6,-0.3&qd=0,0,0")
+    sim_ready(page)
+    page.select_option('[data-sim-setting="source"]', "gravity")
+    page.select_option('[data-sim-setting="speed"]', "2")
+    assert page.locator('[data-sim-setting="friction_on"]').is_checked()
+    page.click('[data-sim-action="play"]')
+    wait_sim_time(page, 1.2)
+    assert int(page.locator('[data-plot="q"] svg').get_attribute("data-points")) >= 10
+    # τ = g(θ) from rest: nothing moves
+    for got, want in zip(q_sliders(page, 3), q0, strict=True):
+        assert abs(got - want) < 1e-7
+    tau = page.locator('[data-plot="tau"] path[data-series="applied"]')
+    grav = page.locator('[data-plot="tau"] path[data-series="gravity"]')
+    assert float(tau.get_attribute("data-last")) == pytest.approx(float(grav.get_attribute("data-last")), abs=1e-9)
+
+    # pause: the clock stops (the reply carries the state at the pause)
+    page.click('[data-sim-action="pause"]')
+    sim_ready(page)
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "paused"
+    t_paused = sim_time(page)
+    page.wait_for_timeout(700)
+    assert sim_time(page) == t_paused
+    assert page.locator('[data-sim-action="play"]').is_enabled()
+    shot(page, "gravity-paused")
+
+    # reset: back to t = 0 at the start state
+    page.click('[data-sim-action="reset"]')
+    sim_ready(page)
+    assert sim_time(page) == 0
+    assert q_sliders(page, 3) == pytest.approx(q0, abs=1e-12)
+
+    # errors of the simulation are shown in the panel
+    page.evaluate("window.robodynLab.send({type: 'sim', action: 'jump'})")
+    err = page.locator('[data-sim="error"]')
+    err.wait_for(state="visible")
+    assert "action must be" in err.inner_text()
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "error"
+    assert not page.js_errors
+
+
+# ---- Lagrange -------------------------------------------------------------------------------------
+MATH_KEYS = ("e_kin", "e_pot", "M", "n", "g", "tau")
+
+
+def wait_math(page, timeout: float = 30_000) -> None:
+    page.wait_for_selector('[data-lg-math="tau"] .katex', timeout=timeout)
+
+
+def evaluate_and_check(page, api, robot_id: str) -> dict:
+    """Click "evaluate"; Lagrange's τ must equal /dynamics' τ − friction at the state shown."""
+    page.click('[data-lg-action="evaluate"]')
+    page.wait_for_selector("[data-lg-eval]:not([hidden]) [data-lg-state]")
+    state = json.loads(page.locator("[data-lg-state]").get_attribute("data-lg-state"))
+    status, ne = api("POST", f"/api/robots/{robot_id}/dynamics", state)
+    assert status == 200, ne
+    n = len(state["q"])
+    for i in range(n):
+        lg_tau = float(page.locator(f'[data-lg="tau"][data-joint="{i}"]').get_attribute("data-value"))
+        want = ne["tau"][i] - ne["friction"][i]
+        assert abs(lg_tau - want) <= 1e-9 * max(1.0, abs(want)), (i, lg_tau, want)
+        shown_ne = float(page.locator(f'[data-ne="tau"][data-joint="{i}"]').get_attribute("data-value"))
+        assert shown_ne == pytest.approx(ne["tau"][i], rel=1e-12, abs=1e-12)
+        for key, api_key in (("n", "coriolis"), ("g", "gravity")):
+            v = float(page.locator(f'[data-lg="{key}"][data-joint="{i}"]').get_attribute("data-value"))
+            assert abs(v - ne[api_key][i]) <= 1e-9 * max(1.0, abs(ne[api_key][i])), (key, i)
+        for j in range(n):
+            m = float(page.locator(f'[data-lg="M"][data-joint="{i}"][data-col="{j}"]').get_attribute("data-value"))
+            assert abs(m - ne["mass_matrix"][i][j]) <= 1e-9 * max(1.0, abs(ne["mass_matrix"][i][j]))
+    assert page.locator("[data-lg-max-diff]").get_attribute("data-agree") == "true"
+    return ne
+
+
+def test_lagrange_lecture_2link_renders_and_matches_newton_euler(page, api, shot):
+    open_lab(page, "/lab/lecture-2link?mode=lagrange&q=0.3,-0.7&qd=0.5,-1&qdd=2,1.25")
+    wait_math(page)
+    for key in (*MATH_KEYS, "e_kin_lin_1", "e_kin_rot_1", "e_kin_lin_2", "e_kin_rot_2", "e_pot_1", "e_pot_2"):
+        assert page.locator(f'[data-lg-math="{key}"] .katex').count() == 1, key
+    assert page.locator("#mode-lagrange .katex-error").count() == 0
+    # no raw TeX on the page: KaTeX rendered everything (its HTML output has no TeX source in it)
+    texts = page.eval_on_selector_all("#mode-lagrange .lg-math", "els => els.map(e => e.innerText)")
+    assert texts and not any("\\" in x for x in texts), [x for x in texts if "\\" in x][:1]
+    # a "copy LaTeX" button per expression, with the server's LaTeX
+    status, body = api("POST", "/api/robots/lecture-2link/lagrange", {"q": [0.3, -0.7], "qd": [0.5, -1], "qdd": [2, 1.25]})
+    assert status == 200
+    assert page.locator("[data-lg-copy]").count() == page.locator("[data-lg-math]").count()
+    assert page.locator('[data-lg-copy="M"]').get_attribute("data-latex") == "M(\\vec{\\theta}) = " + body["latex"]["M"]
+    page.context.grant_permissions(["clipboard-read", "clipboard-write"])
+    page.click('[data-lg-copy="g"]')
+    page.locator("#toast").wait_for(state="visible")
+    assert page.evaluate("navigator.clipboard.readText()") == "g(\\vec{\\theta}) = " + body["latex"]["g"]
+    # the footnote on the slide's stray Q, the friction note, the link to the comparison
+    assert "stray" in page.locator('[data-lg-note="q"]').inner_text()
+    assert page.locator('[data-lg-action="compare"]').get_attribute("href").startswith("/compare?")
+
+    ne = evaluate_and_check(page, api, "lecture-2link")
+    assert ne["friction"] == [0.0, 0.0]  # this arm has no friction; planar-3r below has
+    shot(page, "lecture-2link")
+
+    # German: the lecture's terms; math stays rendered
+    page.click('[data-lang-button="de"]')
+    page.wait_for_function("() => document.documentElement.lang === 'de'")
+    heads = page.eval_on_selector_all("[data-lg-section] > h3", "els => els.map(e => e.textContent)")
+    assert "Massenträgheitsmatrix M(θ)" in heads
+    assert "Zentrifugal- und Corioliskomponenten n(θ, θ̇)" in heads
+    assert "Gravitationskomponenten g(θ)" in heads
+    assert "Kinetische Energie" in heads and "Potentielle Energie" in heads
+    assert "das inverse dynamische Problem" in " ".join(heads)
+    assert "Linearer Anteil" in page.locator('[data-lg-section="ekin"]').inner_text()
+    assert "Vektor τ" in page.locator('[data-lg-note="q"]').inner_text()
+    assert page.locator("#mode-lagrange .katex-error").count() == 0
+    assert page.locator("[data-lg-eval] h3").inner_text().startswith("Im aktuellen Zustand")
+    shot(page, "lecture-2link-de")
+    assert not page.js_errors
+
+
+def test_lagrange_planar_3r_friction_is_not_in_lagrange(page, api):
+    open_lab(page, "/lab/planar-3r?mode=lagrange&q=0.2,0.9,-0.4&qd=0.7,-0.5,1.1&qdd=0.3,-1,2")
+    wait_math(page)
+    ne = evaluate_and_check(page, api, "planar-3r")
+    assert any(abs(f) > 1e-3 for f in ne["friction"]), "friction matters here"
+    # the numbers follow the sliders after the first evaluation
+    before = page.locator('[data-lg="tau"][data-joint="0"]').get_attribute("data-value")
+    slider(page, "qd", 0).fill("-1.5")
+    page.wait_for_function(
+        "v => document.querySelector('[data-lg=\"tau\"][data-joint=\"0\"]')?.dataset.value !== v",
+        arg=before, polling=50, timeout=10_000,
+    )
+    state = json.loads(page.locator("[data-lg-state]").get_attribute("data-lg-state"))
+    assert state["qd"][0] == -1.5
+    evaluate_and_check(page, api, "planar-3r")
+    assert not page.js_errors
+
+
+def test_lagrange_refuses_large_robots_with_a_reason(page, api, shot):
+    open_lab(page, "/lab/panda?mode=lagrange")
+    box = page.locator("[data-lg-refusal]")
+    box.wait_for(state="visible", timeout=15_000)
+    sent = page.evaluate("window.__robodyn.lastSent")
+    status, body = api("POST", "/api/robots/panda/lagrange", {"q": sent["q"], "qd": sent["qd"], "qdd": sent["qdd"]})
+    assert 400 <= status < 500
+    text = box.inner_text()
+    assert body["detail"] in text, "the server's message is shown"
+    assert "O(n⁴)" in text and "n = 7" in text and "URDF" in text
+    assert page.locator('[data-lg-action="evaluate"]').is_hidden()
+    assert page.locator("[data-lg-math]").count() == 0
+    shot(page, "panda")
+
+    # a DH robot with 4 joints: the server's "3 joints" message, in German too
+    open_lab(page, "/lab/scara?mode=lagrange&lang=de")
+    box.wait_for(state="visible", timeout=15_000)
+    text = box.inner_text()
+    assert "3 joints" in text and "O(n⁴)" in text and "drei Gelenken" in text
+    assert not page.js_errors
+
+
+# ---- comparison page -------------------------------------------------------------------------------
+def test_compare_page_table_plot_and_ratio(page, api, shot):
+    page.goto("/compare?from=%2Flab%2Flecture-2link%3Fmode%3Dlagrange")
+    page.wait_for_selector("body[data-ready]", timeout=40_000)
+    rows = page.locator("#cmp-table tbody tr[data-n]")
+    assert rows.count() == 12
+    assert [int(x) for x in page.eval_on_selector_all("#cmp-table tbody tr", "els => els.map(e => e.dataset.n)")] == list(range(1, 13))
+    status, counts = api("GET", "/api/opcounts?n_max=12")
+    assert status == 200
+    r6 = counts[5]
+    row6 = page.locator('#cmp-table tbody tr[data-n="6"]')
+    assert float(row6.locator('[data-col="ne-mul"]').get_attribute("data-value")) == r6["newton_euler"]["mul"]
+    assert float(row6.locator('[data-col="la-mul"]').get_attribute("data-value")) == r6["lagrange"]["mul"]
+    assert float(row6.locator('[data-col="lecture-ne-mul"]').get_attribute("data-value")) == LECTURE_NE_MUL_6
+    assert float(row6.locator('[data-col="lecture-la-mul"]').get_attribute("data-value")) == LECTURE_LA_MUL_6
+    # the ratio at n = 6: the lecture's ≈ 100×
+    lecture = float(page.locator('[data-ratio="lecture-mul"][data-n="6"]').get_attribute("data-value"))
+    assert lecture == pytest.approx(LECTURE_LA_MUL_6 / LECTURE_NE_MUL_6)
+    assert 90 < lecture < 110
+    assert "101×" in page.locator('[data-ratio="lecture-mul"]').inner_text()
+    app = float(page.locator('[data-ratio="app-mul"][data-n="6"]').get_attribute("data-value"))
+    assert app == pytest.approx(r6["lagrange"]["mul"] / r6["newton_euler"]["mul"])
+    assert "100×" in page.locator("#cmp-ratio").inner_text()
+    # the log plot: counted points and the lecture's curves
+    for key in ("ne", "la", "ne_lecture", "la_lecture"):
+        assert int(page.locator(f'#cmp-plot path[data-series="{key}"]').get_attribute("data-count")) >= 12
+    assert page.locator("#cmp-plot circle.tp-marker").count() == 24
+    assert "O(n)" in page.locator("#cmp-methods").inner_text() and "O(n⁴)" in page.locator("#cmp-methods").inner_text()
+    assert page.locator("#back-to-lab").get_attribute("href") == "/lab/lecture-2link?mode=lagrange"
+    shot(page, "compare", full_page=True)
+    page.click('#cmp-op-switch [data-op="add"]')
+    assert page.locator('#cmp-op-switch [data-op="add"]').get_attribute("aria-pressed") == "true"
+    page.click('[data-lang-button="de"]')
+    page.wait_for_function("() => document.documentElement.lang === 'de'")
+    assert "Multiplikationen" in page.locator("#cmp-ratio").inner_text()
+    assert "Lagrange (Vorlesung)" in page.locator("#cmp-table thead").inner_text()
+    assert page.locator("#cmp-table tbody tr[data-n]").count() == 12
+    shot(page, "compare-de")
+    assert not page.js_errors
+
+
+def test_compare_ignores_foreign_back_links(page):
+    page.goto("/compare?from=https%3A%2F%2Fexample.org%2F")
+    page.wait_for_selector("body[data-ready]", timeout=40_000)
+    assert page.locator("#back-to-lab").is_hidden()
