@@ -274,6 +274,26 @@ class SimMode {
     this.timers.add(id);
   }
 
+  /** A setting typed or dragged: configure once the input rests (Play applies it at once). */
+  laterSetting(key, ms) {
+    this.dirty = true;
+    this.later(key, ms, () => {
+      this.dirty = false;
+      this.continueRun();
+    });
+  }
+
+  /** Apply settings still waiting in a debounce timer (before Play starts the clock). */
+  flushSettings() {
+    if (!this.dirty) return;
+    for (const key of ["tau", "gains"]) {
+      clearTimeout(this[`_t_${key}`]);
+      this.timers.delete(this[`_t_${key}`]);
+    }
+    this.dirty = false;
+    this.continueRun();
+  }
+
   pickDefaultTarget() {
     const poses = Object.entries(this.robot.poses || {}).filter(([, q]) => Array.isArray(q) && q.length === this.n);
     const other = poses.find(([, q]) => !q.every((v, i) => Math.abs(v - this.q0[i]) < 1e-9));
@@ -354,7 +374,7 @@ class SimMode {
         this.setInvalid(`gain:${key}`, bad ? t("sim.invalid", { field: key === "kp" ? "K_p" : "K_d", value: f.value }) : null);
         if (bad) return;
         s.gains[s.kind][key] = v;
-        this.later("gains", 150, () => this.continueRun());
+        this.laterSetting("gains", 150);
       });
     }
     this.gainUnit = el("span", { class: "hint sim-gain-unit" });
@@ -409,16 +429,17 @@ class SimMode {
 
   buildConstant() {
     const s = this.settings;
+    this.constSetters = [];
     const rows = this.robot.joints.map((j, i) => {
       const pris = j.type === "prismatic";
       const lim = Math.min(Number.isFinite(j.effort) && j.effort > 0 ? j.effort : 100, pris ? 200 : 100);
       const slider = el("input", { type: "range", min: String(-lim), max: String(lim), step: "any", value: "0", dataset: { simTau: String(i) } });
       const fieldEl = el("input", { type: "text", inputmode: "decimal", class: "num-field", value: "0", dataset: { simTauField: String(i) } });
-      const set = (v, from) => {
+      const set = (v, from = null) => {
         s.tau[i] = v;
         if (from !== slider) slider.value = String(Math.max(-lim, Math.min(lim, v)));
         if (from !== fieldEl) fieldEl.value = String(Number(v.toFixed(3)));
-        this.later("tau", 120, () => this.continueRun());
+        this.laterSetting("tau", 120);
       };
       slider.addEventListener("input", () => set(Number(slider.value), slider));
       fieldEl.addEventListener("input", () => {
@@ -428,6 +449,7 @@ class SimMode {
         this.setInvalid(`tau:${i}`, bad ? t("sim.invalid", { field: `τ${i + 1}`, value: fieldEl.value }) : null);
         if (!bad) set(v, fieldEl);
       });
+      this.constSetters[i] = set;
       const sym = el("span", { class: "sym" });
       tex(sym, `\\tau_{${i + 1}}`);
       return el("div", { class: "sim-const-row" }, sym, slider, fieldEl, el("span", { class: "unit", text: pris ? "N" : "N·m" }));
@@ -472,10 +494,11 @@ class SimMode {
   constFromGravity() {
     const g = this.last?.parts?.gravity;
     if (!g) return;
-    this.constRows.forEach((row, i) => {
-      const f = row.querySelector("[data-sim-tau-field]");
-      f.value = String(Number(g[i].toFixed(4)));
-      f.dispatchEvent(new Event("input"));
+    // the exact values (the fields show them rounded): rounded ones would not hold the pose
+    g.forEach((v, i) => {
+      this.constRows[i].querySelector("[data-sim-tau-field]").classList.remove("invalid");
+      this.setInvalid(`tau:${i}`, null);
+      this.constSetters[i](v);
     });
   }
 
@@ -668,6 +691,7 @@ class SimMode {
 
   play() {
     if (this.invalid.size) return;
+    if (this.configured) this.flushSettings();
     if (!this.configured) {
       if (this.last) this.continueRun();
       else this.newRun(this.q0, this.qd0);
@@ -739,13 +763,16 @@ class SimMode {
     }
     if (JSON.stringify(this.api.stateFields().overlays) !== this.pageSeen.overlays) reconf = true;
     if (qChanged) {
-      // the user took hold of the robot: a new run from there (debounced while dragging)
+      // the user took hold of the robot: a new run from there (debounced while dragging). The
+      // velocity sliders show the simulation's last θ̇; unless the user changed them too, the new
+      // run starts at rest (a pose picked from the list should not fly off at the old speed).
       this.playing = false;
       this.status = "ready";
       this.renderStatus();
       const q = state.q.slice();
-      const qd = state.qd.slice();
-      this.shown = { q: q.slice(), qd: qd.slice() };
+      const qdTouched = !sameArray(state.qd, this.shown.qd);
+      const qd = this.qdFromSim && !qdTouched ? state.qd.map(() => 0) : state.qd.slice();
+      this.shown = { q: q.slice(), qd: state.qd.slice() }; // what the page holds until the reply
       this.later("newrun", 80, () => this.newRun(q, qd));
     } else if (reconf) {
       this.continueRun({ rebase });
@@ -775,6 +802,7 @@ class SimMode {
     this.updateDrift(e, loss, work);
     // the sliders follow (no state is sent)
     this.shown = { q: msg.q.slice(), qd: msg.qd.slice() };
+    this.qdFromSim = tD > 0;
     this.api.showJoints(msg.q, msg.qd);
     this.tEl.dataset.value = String(tD);
     this.tEl.textContent = `t = ${tD.toFixed(3)} s`;
