@@ -34,7 +34,9 @@ def sim_time(page) -> float:
 def wait_sim_time(page, t: float, timeout: float = 15_000) -> None:
     page.wait_for_function(
         "t => Number(document.querySelector('[data-sim=\"t\"]').dataset.value) >= t",
-        arg=t, polling=50, timeout=timeout,
+        arg=t,
+        polling=50,
+        timeout=timeout,
     )
 
 
@@ -58,13 +60,21 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
         svg = page.locator(f'[data-plot="{plot}"] svg')
         assert int(svg.get_attribute("data-points")) >= 15, plot
     page.wait_for_function(
-        "() => Number(document.querySelector('[data-plot=\"energy\"] path[data-series=\"total\"]')"
-        "?.dataset.count) >= 15", polling=50, timeout=5_000,
+        '() => Number(document.querySelector(\'[data-plot="energy"] path[data-series="total"]\')'
+        "?.dataset.count) >= 15",
+        polling=50,
+        timeout=5_000,
     )
     for key in ("kinetic", "potential", "total", "friction_loss", "work_in"):
-        assert int(page.locator(f'[data-plot="energy"] path[data-series="{key}"]').get_attribute("data-count")) >= 15
+        assert (
+            int(page.locator(f'[data-plot="energy"] path[data-series="{key}"]').get_attribute("data-count"))
+            >= 15
+        )
     for key in ("applied", "inertial", "coriolis", "gravity", "friction"):
-        assert int(page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("data-count")) >= 15
+        assert (
+            int(page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("data-count"))
+            >= 15
+        )
     # the part colours of static/parts.json
     parts = json.loads(page.evaluate("fetch('/static/parts.json').then(r => r.text())"))
     for key in ("inertial", "coriolis", "gravity", "friction"):
@@ -124,7 +134,9 @@ def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
         assert abs(got - want) < 1e-7
     tau = page.locator('[data-plot="tau"] path[data-series="applied"]')
     grav = page.locator('[data-plot="tau"] path[data-series="gravity"]')
-    assert float(tau.get_attribute("data-last")) == pytest.approx(float(grav.get_attribute("data-last")), abs=1e-9)
+    assert float(tau.get_attribute("data-last")) == pytest.approx(
+        float(grav.get_attribute("data-last")), abs=1e-9
+    )
 
     # pause: the clock stops (the reply carries the state at the pause)
     page.click('[data-sim-action="pause"]')
@@ -177,7 +189,9 @@ def evaluate_and_check(page, api, robot_id: str) -> dict:
             v = float(page.locator(f'[data-lg="{key}"][data-joint="{i}"]').get_attribute("data-value"))
             assert abs(v - ne[api_key][i]) <= 1e-9 * max(1.0, abs(ne[api_key][i])), (key, i)
         for j in range(n):
-            m = float(page.locator(f'[data-lg="M"][data-joint="{i}"][data-col="{j}"]').get_attribute("data-value"))
+            m = float(
+                page.locator(f'[data-lg="M"][data-joint="{i}"][data-col="{j}"]').get_attribute("data-value")
+            )
             assert abs(m - ne["mass_matrix"][i][j]) <= 1e-9 * max(1.0, abs(ne["mass_matrix"][i][j]))
     assert page.locator("[data-lg-max-diff]").get_attribute("data-agree") == "true"
     return ne
@@ -193,10 +207,15 @@ def test_lagrange_lecture_2link_renders_and_matches_newton_euler(page, api, shot
     texts = page.eval_on_selector_all("#mode-lagrange .lg-math", "els => els.map(e => e.innerText)")
     assert texts and not any("\\" in x for x in texts), [x for x in texts if "\\" in x][:1]
     # a "copy LaTeX" button per expression, with the server's LaTeX
-    status, body = api("POST", "/api/robots/lecture-2link/lagrange", {"q": [0.3, -0.7], "qd": [0.5, -1], "qdd": [2, 1.25]})
+    status, body = api(
+        "POST", "/api/robots/lecture-2link/lagrange", {"q": [0.3, -0.7], "qd": [0.5, -1], "qdd": [2, 1.25]}
+    )
     assert status == 200
     assert page.locator("[data-lg-copy]").count() == page.locator("[data-lg-math]").count()
-    assert page.locator('[data-lg-copy="M"]').get_attribute("data-latex") == "M(\\vec{\\theta}) = " + body["latex"]["M"]
+    assert (
+        page.locator('[data-lg-copy="M"]').get_attribute("data-latex")
+        == "M(\\vec{\\theta}) = " + body["latex"]["M"]
+    )
     page.context.grant_permissions(["clipboard-read", "clipboard-write"])
     page.click('[data-lg-copy="g"]')
     page.locator("#toast").wait_for(state="visible")
@@ -235,8 +254,10 @@ def test_lagrange_planar_3r_friction_is_not_in_lagrange(page, api):
     before = page.locator('[data-lg="tau"][data-joint="0"]').get_attribute("data-value")
     slider(page, "qd", 0).fill("-1.5")
     page.wait_for_function(
-        "v => document.querySelector('[data-lg=\"tau\"][data-joint=\"0\"]')?.dataset.value !== v",
-        arg=before, polling=50, timeout=10_000,
+        'v => document.querySelector(\'[data-lg="tau"][data-joint="0"]\')?.dataset.value !== v',
+        arg=before,
+        polling=50,
+        timeout=10_000,
     )
     state = json.loads(page.locator("[data-lg-state]").get_attribute("data-lg-state"))
     assert state["qd"][0] == -1.5
@@ -249,7 +270,9 @@ def test_lagrange_refuses_large_robots_with_a_reason(page, api, shot):
     box = page.locator("[data-lg-refusal]")
     box.wait_for(state="visible", timeout=15_000)
     sent = page.evaluate("window.__robodyn.lastSent")
-    status, body = api("POST", "/api/robots/panda/lagrange", {"q": sent["q"], "qd": sent["qd"], "qdd": sent["qdd"]})
+    status, body = api(
+        "POST", "/api/robots/panda/lagrange", {"q": sent["q"], "qd": sent["qd"], "qdd": sent["qdd"]}
+    )
     assert 400 <= status < 500
     text = box.inner_text()
     assert body["detail"] in text, "the server's message is shown"
@@ -272,7 +295,9 @@ def test_compare_page_table_plot_and_ratio(page, api, shot):
     page.wait_for_selector("body[data-ready]", timeout=40_000)
     rows = page.locator("#cmp-table tbody tr[data-n]")
     assert rows.count() == 12
-    assert [int(x) for x in page.eval_on_selector_all("#cmp-table tbody tr", "els => els.map(e => e.dataset.n)")] == list(range(1, 13))
+    assert [
+        int(x) for x in page.eval_on_selector_all("#cmp-table tbody tr", "els => els.map(e => e.dataset.n)")
+    ] == list(range(1, 13))
     status, counts = api("GET", "/api/opcounts?n_max=12")
     assert status == 200
     r6 = counts[5]
@@ -293,7 +318,10 @@ def test_compare_page_table_plot_and_ratio(page, api, shot):
     for key in ("ne", "la", "ne_lecture", "la_lecture"):
         assert int(page.locator(f'#cmp-plot path[data-series="{key}"]').get_attribute("data-count")) >= 12
     assert page.locator("#cmp-plot circle.tp-marker").count() == 24
-    assert "O(n)" in page.locator("#cmp-methods").inner_text() and "O(n⁴)" in page.locator("#cmp-methods").inner_text()
+    assert (
+        "O(n)" in page.locator("#cmp-methods").inner_text()
+        and "O(n⁴)" in page.locator("#cmp-methods").inner_text()
+    )
     assert page.locator("#back-to-lab").get_attribute("href") == "/lab/lecture-2link?mode=lagrange"
     shot(page, "compare", full_page=True)
     page.click('#cmp-op-switch [data-op="add"]')
