@@ -29,11 +29,14 @@ export function detectLang(search = location.search) {
   return LANGS.includes(nav) ? nav : "en";
 }
 
+const fetched = new Set(); // languages whose JSON was loaded (addStrings may create a dictionary first)
+
 async function load(lang) {
-  if (!dicts[lang]) {
+  if (!fetched.has(lang)) {
     const res = await fetch(`/static/i18n/${lang}.json`);
     if (!res.ok) throw new Error(`i18n/${lang}.json: HTTP ${res.status}`);
-    dicts[lang] = await res.json();
+    dicts[lang] = { ...(await res.json()), ...(dicts[lang] || {}) };
+    fetched.add(lang);
   }
   return dicts[lang];
 }
