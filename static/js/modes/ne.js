@@ -408,13 +408,11 @@ class Stepper {
       const box = document.querySelector("#gravity-on");
       if (box) box.checked = true;
     }
-    const e = this.eqs?.[this.step];
-    if (!e || e.pass !== "forward" || e.index !== 1) {
-      const hit = this.steps.find((s) => stepKey(s.e) === "forward.vd.1");
-      if (hit) {
-        this.step = hit.k;
-        this.writeUrl();
-      }
+    // ¹v̇_1: the slide's result next to the numbers
+    const hit = this.steps.find((s) => stepKey(s.e) === "forward.vd.1");
+    if (hit) {
+      this.step = hit.k;
+      this.writeUrl();
     }
     this.awaiting = null; // the preset's state goes out now, with the step
     this.api.setState(partial);
@@ -537,12 +535,16 @@ class Stepper {
       { class: "ne", "data-ne": true },
       el(
         "div",
-        { class: "ne-bar" },
-        el("div", { class: "ne-nav" }, u.start, u.prev, u.next, u.play, u.speedLabel),
-        el("div", { class: "ne-at" }, u.jump),
-        el("div", { class: "ne-tools" }, u.live),
+        { class: "ne-top" },
+        el(
+          "div",
+          { class: "ne-bar" },
+          el("div", { class: "ne-nav" }, u.start, u.prev, u.next, u.play, u.speedLabel),
+          el("div", { class: "ne-at" }, u.jump),
+          el("div", { class: "ne-tools" }, u.live),
+        ),
+        el("div", { class: "ne-trackrow" }, u.track, el("div", { class: "ne-count" }, u.progress, u.keys)),
       ),
-      el("div", { class: "ne-trackrow" }, u.track, el("div", { class: "ne-count" }, u.progress, u.keys)),
       u.status,
       u.errorLine,
       el(
@@ -759,7 +761,12 @@ class Stepper {
     if (last) this.renderSummary();
 
     this.fitEquations();
-    if (last && wasHidden && !u.summary.hidden) u.summary.scrollIntoView({ block: "nearest" });
+    if (last && wasHidden && !u.summary.hidden) {
+      // the climax: τ next to pinocchio's; scroll the panel (only) so that it is in view
+      const box = this.panel.getBoundingClientRect();
+      const r = u.summary.getBoundingClientRect();
+      if (r.bottom > box.bottom) this.panel.scrollTop += Math.min(r.bottom - box.bottom + 8, r.top - box.top - 60);
+    }
     this.publish(s, p);
   }
 
