@@ -34,17 +34,21 @@ const SUMMARY_TOL = 1e-9;
 
 let current = null;
 let stringsReady = null;
+let generation = 0; // a deactivate() while activate() still loads its CSS cancels that activation
 
 export async function activate(api, panel) {
+  const gen = ++generation;
   current?.destroy({ leave: false });
   current = null;
   await Promise.all([ensureCss(), ensureStrings()]);
+  if (gen !== generation) return;
   const stepper = new Stepper(api, panel);
   current = stepper;
   await stepper.start();
 }
 
 export function deactivate() {
+  generation += 1;
   current?.destroy({ leave: true });
   current = null;
 }
