@@ -107,6 +107,7 @@ class Session:
         """Draw the stepper's current equation in the viewer (or clear it when the stepper is off)."""
         from app.viewer.stepper_view import draw_step
 
+        self.render()  # torque arcs off while stepping, back on when the stepper ends
         with self.lock:
             scene, client = self.scene, self.client
             if scene is None or client is None:
@@ -245,6 +246,8 @@ class Session:
                 log.debug("configure_theme failed", exc_info=True)
             self.scene = RobotScene(client.scene, self.robot)
         self.render()
+        if self.stepper is not None:  # a deep link into the stepper: its arrows too
+            self.render_stepper()
         try:
             if not apply_view(client, self.robot):
                 log.warning("viewer camera of session %s: the client did not report its camera", self.sid)
@@ -278,6 +281,8 @@ class Session:
                 r = last["result"]
                 parts = {"total": r["tau"], **{k: r[k] for k in ALL_PARTS[1:]}}
                 overlays = last["overlays"]
+                if self.stepper is not None:  # the stepper's arrows, not the torque arcs
+                    overlays = {**overlays, "parts": []}
             try:
                 with client.atomic():
                     scene.update(q, parts, overlays)

@@ -64,6 +64,12 @@ def fmt(x: float) -> str:
     return s
 
 
+def coef(x: float) -> str:
+    """A scalar factor in a product: negative values in parentheses ("+ (-0.8)\\,e", not "+ -0.8\\,e")."""
+    s = fmt(float(x))
+    return f"({s})" if s.startswith("-") else s
+
+
 def tex_vec(v) -> str:
     return r"\begin{pmatrix}" + r"\\ ".join(fmt(float(x)) for x in v) + r"\end{pmatrix}"
 
@@ -159,7 +165,7 @@ def explain(robot: Robot, trace: Trace, q, qd, qdd, *, gravity=None, f_N=None, n
         W_i = sym(r"\vec\omega", i, i)
         if joint.type == "revolute":
             latex = rf"{W_i} = {R_ip}\,({W_p} + {tdot}\,{ez})"
-            nums = rf"{W_i} = {tex_mat(Rt)}\,({tex_vec(w_p)} + {fmt(qd[p])}\,{tex_vec(e)}) = {tex_vec(w)}"
+            nums = rf"{W_i} = {tex_mat(Rt)}\,({tex_vec(w_p)} + {coef(qd[p])}\,{tex_vec(e)}) = {tex_vec(w)}"
             ins = [inp(R_ip, Rt, "", None), inp(W_p, w_p, "rad/s", p), inp(tdot, qd[p], jvel, None),
                    inp(ez, e, "", p)]
         else:
@@ -172,8 +178,8 @@ def explain(robot: Robot, trace: Trace, q, qd, qdd, *, gravity=None, f_N=None, n
         Wd_i = sym(r"\dot{\vec\omega}", i, i)
         if joint.type == "revolute":
             latex = rf"{Wd_i} = {R_ip}\,({Wd_p} + {tddot}\,{ez} + {W_p}\times {tdot}\,{ez})"
-            nums = (rf"{Wd_i} = {tex_mat(Rt)}\,({tex_vec(wd_p)} + {fmt(qdd[p])}\,{tex_vec(e)} + "
-                    rf"{tex_vec(w_p)}\times {fmt(qd[p])}\,{tex_vec(e)}) = {tex_vec(wd)}")
+            nums = (rf"{Wd_i} = {tex_mat(Rt)}\,({tex_vec(wd_p)} + {coef(qdd[p])}\,{tex_vec(e)} + "
+                    rf"{tex_vec(w_p)}\times {coef(qd[p])}\,{tex_vec(e)}) = {tex_vec(wd)}")
             ins = [inp(R_ip, Rt, "", None), inp(Wd_p, wd_p, "rad/s²", p), inp(tddot, qdd[p], jacc, None),
                    inp(W_p, w_p, "rad/s", p), inp(tdot, qd[p], jvel, None), inp(ez, e, "", p)]
         else:
@@ -199,9 +205,9 @@ def explain(robot: Robot, trace: Trace, q, qd, qdd, *, gravity=None, f_N=None, n
         else:
             latex = (rf"{V_i} = {R_ip}\,({V_p} + {tddot}\,{ez} + {Wdpi}\times {U} + "
                      rf"{Wpi}\times({Wpi}\times {U}) + 2\,{Wpi}\times {tdot}\,{ez})")
-            nums = (rf"{V_i} = {tex_mat(Rt)}\,({tex_vec(vd_p)} + {fmt(qdd[p])}\,{tex_vec(e)} + "
+            nums = (rf"{V_i} = {tex_mat(Rt)}\,({tex_vec(vd_p)} + {coef(qdd[p])}\,{tex_vec(e)} + "
                     rf"{tex_vec(wd_pi)}\times {tex_vec(u)} + {tex_vec(w_pi)}\times({tex_vec(w_pi)}\times "
-                    rf"{tex_vec(u)}) + 2\,{tex_vec(w_pi)}\times {fmt(qd[p])}\,{tex_vec(e)}) = {tex_vec(vd)}")
+                    rf"{tex_vec(u)}) + 2\,{tex_vec(w_pi)}\times {coef(qd[p])}\,{tex_vec(e)}) = {tex_vec(vd)}")
             ins = [inp(R_ip, Rt, "", None), inp(V_p, vd_p, "m/s²", p), inp(tddot, qdd[p], jacc, None),
                    inp(Wdpi, wd_pi, "rad/s²", p), inp(Wpi, w_pi, "rad/s", p), inp(U, u, "m", p),
                    inp(tdot, qd[p], jvel, None), inp(ez, e, "", p)]
@@ -219,7 +225,7 @@ def explain(robot: Robot, trace: Trace, q, qd, qdd, *, gravity=None, f_N=None, n
         # f_C
         FC = sym(r"\vec f", i, f"C_{{{i}}}")
         latex = rf"{FC} = m_{{{i}}}\,{VC}"
-        nums = rf"{FC} = {fmt(link.mass)}\,{tex_vec(vd_c)} = {tex_vec(f_c)}"
+        nums = rf"{FC} = {coef(link.mass)}\,{tex_vec(vd_c)} = {tex_vec(f_c)}"
         ins = [inp(f"m_{{{i}}}", link.mass, "kg", None), inp(VC, vd_c, "m/s²", i)]
         recs.append(_rec("forward", i, "f_c", joint.type, latex, nums, ins, res(FC, f_c, "f_c"),
                          "com", T[i], com_T))

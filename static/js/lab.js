@@ -173,6 +173,7 @@ export const labApi = {
   setState(partial) {
     Object.assign(lab.state, partial);
     lab.controls?.sync();
+    syncModelToggles();
     send();
   },
   setMode: (m) => setMode(m),
@@ -384,6 +385,16 @@ function buildUnits() {
     });
   }
   sync();
+}
+
+/** The gravity/friction switches and tool-load fields from the state (after a mode changed it). */
+function syncModelToggles() {
+  $("#gravity-on").checked = lab.state.gravity_on;
+  $("#friction-on").checked = lab.state.friction_on;
+  for (const input of document.querySelectorAll("#fN input, #nN input")) {
+    input.value = String(lab.state[input.dataset.field][Number(input.dataset.index)]);
+    input.classList.remove("invalid");
+  }
 }
 
 function buildModelToggles() {

@@ -1,8 +1,9 @@
 // The lab websocket (WS /api/sessions/{sid}/ws): JSON text frames, reconnect with backoff.
 //
-// Only the newest state matters: while the socket is not open, `send()` keeps just the latest
-// message and sends it on (re)connect. After a reconnect the last message is sent again, so the
-// server's session shows what the page shows. If the socket fails `giveUpAfter` times in a row
+// Only the newest message of each type matters (state, stepper; sim commands are not replayed):
+// while the socket is not open, `send()` keeps the latest of each type and sends them on
+// (re)connect. After a reconnect the last message of each type is sent again, so the server's
+// session shows what the page shows. If the socket fails `giveUpAfter` times in a row
 // without ever opening (the session is gone, e.g. the server restarted), `onLost()` is called and
 // the page opens a new session (`replace(url)`).
 
@@ -14,8 +15,8 @@ export class LabSocket {
     this.onLost = onLost || (() => {});
     this.giveUpAfter = giveUpAfter;
     this.ws = null;
-    this.pending = null; // newest message not sent yet
-    this.last = null; // newest message sent
+    this.pending = new Map(); // type → newest message not sent yet
+    this.last = new Map(); // type → newest message sent
     this.failures = 0; // consecutive connection attempts that never opened
     this.delay = 250;
     this.timer = null;
@@ -40,9 +41,13 @@ export class LabSocket {
       this.failures = 0;
       this.delay = 250;
       this.onStatus("open");
-      const msg = this.pending || this.last;
-      this.pending = null;
-      if (msg) this._send(msg);
+      // the state first, then the modes' messages (a stepper step refers to the state)
+      const replay = new Map([...this.last, ...this.pending]);
+      this.pending = new Map();
+      replay.delete("sim"); // a simulation command is not repeated; the mode reconfigures itself
+      for (const type of ["state", ...[...replay.keys()].filter((k) => k !== "state")]) {
+        if (replay.has(type)) this._send(replay.get(type));
+      }
     };
     ws.onmessage = (ev) => {
       let msg;
@@ -93,11 +98,12 @@ export class LabSocket {
 
   send(msg) {
     if (this.ws && this.ws.readyState === WebSocket.OPEN) this._send(msg);
-    else this.pending = msg;
+    else if (msg.type === "sim") this.pending.set(`sim:${msg.seq}`, msg); // commands queue up in order
+    else this.pending.set(msg.type, msg);
   }
 
   _send(msg) {
-    this.last = msg;
+    this.last.set(msg.type, msg);
     this.ws.send(JSON.stringify(msg));
   }
 
