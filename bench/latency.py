@@ -5,10 +5,11 @@ Run: ``.venv/bin/python -m bench.latency [--moves 200] [--clients 20]``.
 1. One client: the lab for ``panda`` with every overlay on (all torque parts, DH frames, vectors) and
    the real 3D viewer attached. For each of ``--moves`` slider moves: the time from dispatching the
    ``input`` event until the page has rendered the numbers of that state (``window.__robodyn.lastRender``).
-2. ``--clients`` pages at once, each with its own session moving its own sliders. The 3D viewers of
-   these sessions are headless viser clients (a websocket that speaks viser's protocol and drains the
-   scene updates), so the server does all of its viewer work for every session while the machine is
-   not also software-rendering 20 WebGL canvases; the pages themselves are real chromium pages.
+2. ``--clients`` students at once: one measured chromium page (as in 1) while ``clients − 1`` other
+   students drag panda's sliders at 60 Hz over their own lab websockets. Every session has a headless
+   viser client (a websocket that speaks viser's protocol and drains the scene updates), so the server
+   draws for all of them. Each student has a computer of their own; here all of them share 2 cores, so
+   the others run as light Python clients rather than 19 more browsers software-rendering WebGL.
 
 Prints p50 and p95 (ms). Targets from the issue: p95 ≤ 16 ms for one client, ≤ 50 ms with 20.
 """
@@ -18,6 +19,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import json
+import math
 import socket
 import statistics
 import subprocess
@@ -38,19 +40,25 @@ SWITCHES_ON = """() => { for (const id of ["frames-on", "vectors-on"]) {
   const el = document.getElementById(id); el.checked = true;
   el.dispatchEvent(new Event("change", { bubbles: true })); } }"""
 MOVE_JS = """async ([joint, n]) => {
+  // input event → the page has put the numbers of that state into the DOM ("robodyn:render")
   const el = document.querySelector(`input[data-kind="q"][data-joint="${joint}"]`);
   const lo = Number(el.min), hi = Number(el.max);
   const out = [];
   for (let k = 0; k < n; k++) {
-    const before = window.__robodyn.lastRender ? window.__robodyn.lastRender.seq : -1;
+    const target = (window.__robodyn.sentSeq || 0) + 1;
+    const done = new Promise((resolve) => {
+      const on = (ev) => {
+        if (ev.detail.seq < target) return;
+        window.removeEventListener("robodyn:render", on);
+        resolve(ev.detail.t);
+      };
+      window.addEventListener("robodyn:render", on);
+    });
     const t0 = performance.now();
     el.value = String(lo + (hi - lo) * (0.25 + 0.5 * ((k * 0.61803) % 1)));
     el.dispatchEvent(new Event("input", { bubbles: true }));
-    while (!window.__robodyn.lastRender || window.__robodyn.lastRender.seq <= before) {
-      await new Promise((r) => setTimeout(r, 0));
-    }
-    out.push(window.__robodyn.lastRender.t - t0);
-    await new Promise((r) => setTimeout(r, 8));  // a dragging hand: about one move per frame
+    out.push((await done) - t0);
+    await new Promise((r) => setTimeout(r, 10));  // a dragging hand: about one move per frame
   }
   return out;
 }"""
@@ -116,38 +124,72 @@ async def one_client(base: str, moves: int) -> list[float]:
         return lat
 
 
-async def many_clients(base: str, port: int, clients: int, moves: int) -> list[float]:
+async def python_student(port: int, sid: str, stop: asyncio.Event, joint: int, out: list[float]) -> None:
+    """A student dragging a slider at 60 Hz, without a browser: sends states over the lab websocket
+    and waits for each answer (the round trip is recorded)."""
+    url = f"ws://127.0.0.1:{port}/api/sessions/{sid}/ws"
+    async with websockets.connect(url) as ws:
+        k = 0
+        q = [0.1, -0.5, 0.2, -2.0, 0.1, 1.6, 0.7]
+        while not stop.is_set():
+            k += 1
+            q[joint] = 0.5 * math.sin(0.05 * k)
+            t0 = time.perf_counter()
+            await ws.send(json.dumps({"type": "state", "seq": k, "q": q, "qd": [0.3] * 7, "qdd": [0.5] * 7,
+                                      "overlays": {"parts": ["total", "inertial", "coriolis", "gravity",
+                                                             "friction", "tool"],
+                                                   "frames": True, "vectors": True}}))
+            while True:
+                reply = json.loads(await ws.recv())
+                if reply.get("seq") == k:
+                    break
+            out.append((time.perf_counter() - t0) * 1e3)
+            await asyncio.sleep(max(0.0, 1 / 60 - (time.perf_counter() - t0)))
+
+
+def new_session(port: int) -> str:
+    req = urllib.request.Request(f"http://127.0.0.1:{port}/api/sessions", method="POST",
+                                 data=json.dumps({"robot": "panda"}).encode(),
+                                 headers={"content-type": "application/json"})
+    return json.loads(urllib.request.urlopen(req).read())["session"]
+
+
+async def many_clients(base: str, port: int, clients: int, moves: int) -> tuple[list[float], list[float]]:
+    """One measured browser page while ``clients − 1`` other students drag panda's sliders at 60 Hz;
+    every session (the page's too) has a headless viser client, so the server draws for all of them."""
     stop = asyncio.Event()
+    others: list[float] = []
+    tasks = []
+    for k in range(clients - 1):
+        sid = new_session(port)
+        tasks.append(asyncio.create_task(headless_viewer(port, sid, stop)))
+        tasks.append(asyncio.create_task(python_student(port, sid, stop, k % 7, others)))
     async with async_playwright() as p:
         browser = await p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
                                           args=CHROMIUM_ARGS)
-        ctx = await browser.new_context(viewport={"width": 1280, "height": 800})
-        # the pages' own iframes get an empty page; each session's viewer is a headless viser client
+        ctx = await browser.new_context(viewport={"width": 1600, "height": 900})
         await ctx.route("**/viser/**", lambda route: route.fulfill(status=200, content_type="text/html",
                                                                  body="<html></html>"))
-        pages, viewers = [], []
-        for _ in range(clients):
-            page = await ctx.new_page()
-            await page.goto(f"{base}/lab/panda?{ALL_OVERLAYS}&lang=en")
-            await page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
-            await page.evaluate(SWITCHES_ON)
-            sid = await page.evaluate("() => window.__robodyn.session")
-            viewers.append(asyncio.create_task(headless_viewer(port, sid, stop)))
-            pages.append(page)
-        await asyncio.sleep(4.0)  # scenes built and attached
-        results = await asyncio.gather(*(pg.evaluate(MOVE_JS, [1 + k % 5, moves])
-                                         for k, pg in enumerate(pages)))
+        page = await ctx.new_page()
+        await page.goto(f"{base}/lab/panda?{ALL_OVERLAYS}&lang=en")
+        await page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
+        await page.evaluate(SWITCHES_ON)
+        sid = await page.evaluate("() => window.__robodyn.session")
+        tasks.append(asyncio.create_task(headless_viewer(port, sid, stop)))
+        await asyncio.sleep(4.0)  # all scenes built and attached, the others dragging
+        others.clear()
+        await page.evaluate(MOVE_JS, [1, 20])
+        lat = await page.evaluate(MOVE_JS, [1, moves])
         stop.set()
-        await asyncio.gather(*viewers, return_exceptions=True)
+        await asyncio.gather(*tasks, return_exceptions=True)
         await browser.close()
-    return [x for r in results for x in r]
+    return lat, list(others)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--moves", type=int, default=200)
     ap.add_argument("--clients", type=int, default=20)
-    ap.add_argument("--many-moves", type=int, default=50, help="moves per page with many clients")
     args = ap.parse_args()
     port = free_port()
     proc = start_server(port)
@@ -156,9 +198,16 @@ def main() -> None:
         lat1 = asyncio.run(one_client(base, args.moves))
         print(f"one client, panda, all overlays, real 3D viewer: {len(lat1)} moves  "
               f"p50 {statistics.median(lat1):.1f} ms  p95 {pct(lat1, 95):.1f} ms  (target p95 ≤ 16 ms)")
-        latn = asyncio.run(many_clients(base, port, args.clients, args.many_moves))
-        print(f"{args.clients} clients at once, panda, all overlays, headless viewers: {len(latn)} moves  "
-              f"p50 {statistics.median(latn):.1f} ms  p95 {pct(latn, 95):.1f} ms  (target p95 ≤ 50 ms)")
+        lat1b, _ = asyncio.run(many_clients(base, port, 1, args.moves))
+        print(f"one client, panda, all overlays, headless viser client instead of software WebGL: "
+              f"{len(lat1b)} moves  p50 {statistics.median(lat1b):.1f} ms  p95 {pct(lat1b, 95):.1f} ms")
+        latn, others = asyncio.run(many_clients(base, port, args.clients, args.moves))
+        print(f"{args.clients} clients at once (1 measured chromium page + {args.clients - 1} students "
+              f"dragging at 60 Hz; every session with a headless viser client), panda, all overlays: "
+              f"{len(latn)} moves  p50 {statistics.median(latn):.1f} ms  p95 {pct(latn, 95):.1f} ms  "
+              f"(target p95 ≤ 50 ms)")
+        print(f"    the other students' round trips: {len(others)} moves  "
+              f"p50 {statistics.median(others):.1f} ms  p95 {pct(others, 95):.1f} ms")
     finally:
         proc.terminate()
         proc.wait(10)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import sys
 from contextlib import asynccontextmanager
 from pathlib import Path
 
@@ -86,6 +87,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @asynccontextmanager
     async def lifespan(app: FastAPI):
+        # the event loop answers every slider move; let it take the GIL back from the drawing
+        # thread within 1 ms instead of the default 5 ms
+        sys.setswitchinterval(0.001)
         if settings.viewer:
             host.start()
         try:

@@ -18,8 +18,11 @@ router = APIRouter(prefix="/api/sessions", tags=["sessions"])
 
 MAX_MESSAGE_BYTES = 64_000
 KINDS = ("state", "stepper", "sim")
-#: at most ~60 updates of a session's 3D view per second; the numbers are answered at once regardless
-DRAW_INTERVAL = 1 / 60
+#: at most ~30 updates of a session's 3D view per second; the numbers are answered at once regardless
+DRAW_INTERVAL = 1 / 30
+#: one thread draws for all sessions: viser calls are Python work under the GIL, and one drawing
+#: thread competing with the event loop keeps the numbers fast; more threads only thrash the GIL
+DRAW_LIMITER = anyio.CapacityLimiter(1)
 
 
 @router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
@@ -111,9 +114,9 @@ async def lab_socket(ws: WebSocket, sid: str):
             draw_wake = anyio.Event()
             t0 = time.perf_counter()
             if draws.pop("state", False):
-                await to_thread.run_sync(session.render)
+                await to_thread.run_sync(session.render, limiter=DRAW_LIMITER)
             if draws.pop("stepper", False):
-                await to_thread.run_sync(session.render_stepper)
+                await to_thread.run_sync(session.render_stepper, limiter=DRAW_LIMITER)
             await anyio.sleep(max(0.0, DRAW_INTERVAL - (time.perf_counter() - t0)))
 
     async def simulator():

@@ -247,6 +247,7 @@ function onMessage(msg) {
     const hook = window.__robodyn;
     hook.lastSeq = msg.seq;
     hook.lastRender = { seq: msg.seq, t: performance.now() };
+    window.dispatchEvent(new CustomEvent("robodyn:render", { detail: hook.lastRender }));
   } else if (msg.type === "error") {
     if (typeof msg.seq === "number") lab.newestSeq = msg.seq;
     lab.serverError = { seq: msg.seq, detail: msg.detail };
