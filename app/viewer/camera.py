@@ -26,7 +26,8 @@ def view_for(robot: Robot, seed: int = 0) -> dict[str, np.ndarray]:
     reach = max(float(np.linalg.norm(pts - centre, axis=1).max()), 0.2)
     cov = np.cov((pts - pts.mean(axis=0)).T)
     w, V = np.linalg.eigh(cov)
-    if w[0] < 1e-9 * max(w[-1], 1e-12):  # planar robot: look along the plane's normal
+    planar = w[0] < 1e-9 * max(w[-1], 1e-12)
+    if planar:  # planar robot: look along the plane's normal
         normal = V[:, 0]
         if normal @ np.array([0.3, -1.0, 0.6]) < 0:
             normal = -normal
@@ -41,7 +42,7 @@ def view_for(robot: Robot, seed: int = 0) -> dict[str, np.ndarray]:
     look_at = 0.5 * (centre + here.mean(axis=0))
     # frame the robot as it stands, with room for the poses it can reach
     reach_here = max(float(np.linalg.norm(here - look_at, axis=1).max()), 0.2)
-    distance = 2.2 * (0.35 * reach + 0.65 * reach_here)
+    distance = (1.6 if planar else 2.2) * (0.35 * reach + 0.65 * reach_here)
     return {"up": up, "look_at": look_at, "position": look_at + distance * direction}
 
 
