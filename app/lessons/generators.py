@@ -14,14 +14,13 @@ import numpy as np
 
 from app.dynamics import inertia
 from app.dynamics.chain import frame_poses, rot_z
-from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
 from app.dynamics.ne_steps import explain
 from app.dynamics.newton_euler import newton_euler
 
 from .exercises import ExerciseError, Field, Instance, Mistake
 from .kinematics import euler_moment, lecture_operation_counts, moving_frame_terms
-from .placeholders import Quantity, lab_url, ne_quantity, parse_step
+from .placeholders import Quantity, decompose_state, lab_url, ne_quantity, parse_step
 
 Generator = Callable[[Instance, np.random.Generator, dict], None]
 GENERATORS: dict[str, Generator] = {}
@@ -119,17 +118,6 @@ def _state_vars(inst: Instance, robot, st: dict) -> None:
             inst.vars[f"a{k + 1}"] = Quantity(float(robot.dh[k]["a"]), "m")
 
 
-def _decompose(robot, st):
-    return decompose(
-        robot,
-        st["q"],
-        st["qd"],
-        st["qdd"],
-        gravity=st["gravity"],
-        friction=st["friction"],
-        f_N=st["f_N"],
-        n_N=st["n_N"],
-    )
 
 
 def _joint_unit(robot, k: int) -> tuple[str, str]:
@@ -171,7 +159,7 @@ def tau_part(inst: Instance, rng, params: dict) -> None:
     robot = _robot(params)
     st = _state(rng, robot, params)
     _state_vars(inst, robot, st)
-    d = _decompose(robot, st)
+    d = decompose_state(robot, st)
     part = params.get("part", "tau")
     part = "tau" if part == "total" else part
     k = int(params.get("joint", 1)) - 1
@@ -201,7 +189,7 @@ def dominant_part(inst: Instance, rng, params: dict) -> None:
         st = _state(rng, robot, params)
         st["qd"] = _grid(rng, -3, 3, 0.5, size=robot.dof)
         st["qdd"] = _grid(rng, -3, 3, 0.5, size=robot.dof)
-        d = _decompose(robot, st)
+        d = decompose_state(robot, st)
         mags = {p: abs(float(getattr(d, p)[k])) for p in ids}
         best = sorted(mags.values(), reverse=True)
         if best[0] > 1.5 * best[1] and best[0] > 0.1:
@@ -226,7 +214,7 @@ def direct_problem(inst: Instance, rng, params: dict) -> None:
     if not np.any(qdd):
         qdd[0] = 1.5
     st["qdd"] = qdd
-    d = _decompose(robot, st)
+    d = decompose_state(robot, st)
     _state_vars(inst, robot, {**st, "qdd": np.zeros(1)})
     inst.vars["tau"] = Quantity(float(d.tau[0]), "N·m")
     inst.vars["M11"] = Quantity(float(d.mass_matrix[0, 0]), "kg·m²")
@@ -642,7 +630,7 @@ def kinetic_energy(inst: Instance, rng, params: dict) -> None:
     if not np.any(st["qd"]):
         st["qd"][0] = 1.0
     _state_vars(inst, robot, st)
-    d = _decompose(robot, st)
+    d = decompose_state(robot, st)
     M = d.mass_matrix
     e = 0.5 * float(st["qd"] @ M @ st["qd"])
     inst.vars.update({"M": Quantity(M, "kg·m²"), "e_kin": Quantity(e, "J")})
@@ -656,7 +644,7 @@ def mass_matrix(inst: Instance, rng, params: dict) -> None:
     robot = _robot(params)
     st = _state(rng, robot, {"qd": False, "qdd": False})
     _state_vars(inst, robot, st)
-    M = _decompose(robot, st).mass_matrix
+    M = decompose_state(robot, st).mass_matrix
     _field(inst, "answer", r"M(\theta)", "inertia", M, unit="kg·m²")
 
 

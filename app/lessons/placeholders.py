@@ -221,25 +221,13 @@ def _tkey(st: dict) -> tuple:
 
 
 def _tau(spec: Spec) -> Quantity:
-    from app.dynamics.decomposition import decompose
-
     robot = _robot(spec)
     st = state(spec, robot)
     part = spec.get("part", "total")
     part = "tau" if part == "total" else part
     if part not in PARTS:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: part must be one of total, {', '.join(PARTS[1:])}")
-    d = decompose(
-        robot,
-        st["q"],
-        st["qd"],
-        st["qdd"],
-        gravity=st["gravity"],
-        friction=st["friction"],
-        f_N=st["f_N"],
-        n_N=st["n_N"],
-    )
-    vals = getattr(d, part)
+    vals = getattr(decompose_state(robot, st), part)
     j = _joint_index(spec, robot)
     if j is None:
         units = {joint_unit(robot, k, "N·m", "N") for k in range(robot.dof)}
@@ -650,3 +638,11 @@ def known_units() -> set[str]:
 
 def is_close(a: float, b: float) -> bool:
     return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def decompose_state(robot, st: Mapping):
+    """The torque decomposition at a lesson state (the mapping parse_state-like code produces)."""
+    from app.dynamics.decomposition import decompose
+
+    return decompose(robot, st["q"], st["qd"], st["qdd"], gravity=st["gravity"],
+                     friction=st["friction"], f_N=st["f_N"], n_N=st["n_N"])
