@@ -220,28 +220,18 @@ class Trace:
     def steps(self) -> list[dict]:
         """The trace as the API's step records (see ARCHITECTURE.md, ``/rnea``)."""
         n = self.tau.shape[0]
-        steps = []
-        for i in range(1, n + 1):
-            steps.append({
-                "pass": "forward",
-                "index": i,
-                "frame": i,
-                "joint": "prismatic" if self.prismatic[i - 1] else "revolute",
-                "quantities": {k: self.forward[i - 1, j].tolist()
-                               for j, k in enumerate(FORWARD_QUANTITIES)},
-            })
-        for i in range(n - 1, -1, -1):
-            steps.append({
-                "pass": "backward",
-                "index": i,
-                "frame": i,
-                "joint": "prismatic" if self.prismatic[i] else "revolute",
-                "quantities": {
-                    "f": self.backward[i, 0].tolist(),
-                    "n": self.backward[i, 1].tolist(),
-                    "tau": float(self.tau[i]),
-                },
-            })
+        fwd, bwd, tau = self.forward.tolist(), self.backward.tolist(), self.tau.tolist()
+        kinds = ["prismatic" if p else "revolute" for p in self.prismatic.tolist()]
+        steps = [
+            {"pass": "forward", "index": i, "frame": i, "joint": kinds[i - 1],
+             "quantities": dict(zip(FORWARD_QUANTITIES, fwd[i - 1], strict=True))}
+            for i in range(1, n + 1)
+        ]
+        steps += [
+            {"pass": "backward", "index": i, "frame": i, "joint": kinds[i],
+             "quantities": {"f": bwd[i][0], "n": bwd[i][1], "tau": tau[i]}}
+            for i in range(n - 1, -1, -1)
+        ]
         return steps
 
 
