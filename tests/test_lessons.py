@@ -163,6 +163,9 @@ def test_widget_figures_get_their_numbers(client):
     assert np.allclose(d["I_corner"], [[52, -6, -9], [-6, 40, -18], [-9, -18, 20]])
     assert np.allclose(d["I_center"], np.diag([13, 10, 5]))
     assert d["steiner_difference"] < 1e-12
+    # equivalent ellipsoid of a cuboid: a_k = √(5/12)·edge_k, along the edges (descending: h, l, w)
+    assert np.allclose(d["ellipsoid"]["semi_axes"], np.sqrt(5 / 12) * np.array([3, 2, 1]))
+    assert np.allclose(np.abs(d["ellipsoid"]["axes"]), [[0, 0, 1], [0, 1, 0], [1, 0, 0]])
     r = client.post("/api/lessons/widgets/cuboid", json={"m": 12, "w": 1, "l": 2, "h": 3, "omega": [1, 1, 0]})
     assert np.allclose(r.json()["euler"]["n_c"], np.cross([1, 1, 0], np.diag([13, 10, 5]) @ [1, 1, 0]))
     r = client.post("/api/lessons/widgets/geometry", json={"q": [0.5, 1.0]})

@@ -176,7 +176,10 @@ class CuboidRequest(BaseModel):
 
 @router.post(
     "/api/lessons/widgets/cuboid",
-    summary="The lecture's cuboid: ᴬI (corner), ᶜI (centre), Steiner, principal axes, Euler's n_C",
+    summary=(
+        "The lecture's cuboid: ᴬI (corner), ᶜI (centre), Steiner, principal axes, inertia ellipsoid, "
+        "Euler's n_C"
+    ),
 )
 def widget_cuboid(body: CuboidRequest):
     try:

@@ -1,7 +1,8 @@
 """What the lessons' interactive figures show, computed by :mod:`app.dynamics` (the page only draws).
 
 * :func:`cuboid` — the lecture's cuboid: ᴬI about the corner, ᶜI about the centre, Steiner's theorem
-  between them, principal moments and axes, and (with ω, ω̇) Euler's moment n_C,
+  between them, principal moments and axes, the equivalent inertia ellipsoid, and (with ω, ω̇) Euler's
+  moment n_C,
 * :func:`geometry` — the lecture's two-link arm: ⁱu_{i+1}, ⁱu_Ci and the warning
   ⁱ⁺¹_iR·ⁱu_C{i+1} ≠ ⁱ⁺¹u_C{i+1},
 * :func:`mass_matrix` — M(θ), its eigenvalues (all > 0: positive definite) and e_kin,
@@ -44,6 +45,7 @@ def cuboid(m: float, w: float, l: float, h: float, omega=None, omegad=None) -> d
     steiner = inertia.steiner(I_c, m, u_c)
     moments_a, axes_a = inertia.principal_axes(I_a)
     moments_c, axes_c = inertia.principal_axes(I_c)
+    ellipsoid = inertia.inertia_ellipsoid(I_c, m)
     out = {
         "I_corner": I_a,
         "I_center": I_c,
@@ -54,6 +56,8 @@ def cuboid(m: float, w: float, l: float, h: float, omega=None, omegad=None) -> d
         "principal_corner": {"moments": moments_a, "axes": axes_a},
         "principal_center": {"moments": moments_c, "axes": axes_c},
         "products_corner": {"xy": -I_a[0, 1], "xz": -I_a[0, 2], "yz": -I_a[1, 2]},
+        # the equivalent solid ellipsoid (same m and ᶜI), centred at C: semi-axes (m) along the axes columns
+        "ellipsoid": {"semi_axes": ellipsoid.semi_axes, "axes": ellipsoid.R},
     }
     if omega is not None:
         w_ = np.asarray(omega, dtype=float)

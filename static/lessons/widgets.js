@@ -117,112 +117,258 @@ function cellValue(el, v) {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// 1. a point in a rotating frame (lesson 2): Coriolis 2ω×v, centripetal ω×(ω×q), moving origin
+// a tiny 3-D view in SVG: orthographic, azimuth/elevation, drag / arrow keys / buttons to rotate.
+// World z is up. A scene is a list of items in world coordinates (metres), drawn back to front:
+//   { line: [a, b], color, width, dash, opacity }     { poly: [p…], fill, stroke, width }
+//   { arrow: [a, b], color, width, label }            { dot: p, r, color }
+//   { path: [p…], color, width, dash }  (split into segments, each depth-sorted)
+//   { text: p, label, color, size, dx, dy }  (labels are drawn last, on top)
+//   { ellipse: { c, M } }  (a projected ellipsoid's outline: centre c, 3×3 matrix M = R diag(a²) Rᵀ)
 
-function rotatingFrame(root, cfg, { lang, ui }) {
+const V3 = {
+  add: (a, b) => [a[0] + b[0], a[1] + b[1], a[2] + b[2]],
+  sub: (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]],
+  mul: (a, k) => [a[0] * k, a[1] * k, a[2] * k],
+  cross: (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]],
+  norm: (a) => Math.hypot(a[0], a[1], a[2]),
+  /** a vector scaled by k, its length capped at cap (long arrows stay inside the figure) */
+  scaled: (a, k, cap) => {
+    const n = Math.hypot(a[0], a[1], a[2]) * k;
+    const f = n > cap ? (k * cap) / n : k;
+    return [a[0] * f, a[1] * f, a[2] * f];
+  },
+};
+
+function view3d({ width, height, scale, center = [0, 0, 0], az = 0.65, el = 0.42, lang, label = "" }) {
+  const L = lang === "de"
+    ? { left: "Ansicht nach links drehen", right: "Ansicht nach rechts drehen", up: "Ansicht kippen", reset: "Ansicht zurücksetzen", hint: "Ziehen oder Pfeiltasten: drehen" }
+    : { left: "rotate view left", right: "rotate view right", up: "tilt view", reset: "reset view", hint: "drag or arrow keys: rotate" };
+  const svg = s("svg", { viewBox: `0 0 ${width} ${height}`, class: "view3d", role: "img", tabindex: "0", "aria-label": `${label} (${L.hint})` });
+  svg.style.width = `${width}px`;
+  const home = { az, el };
+  const st = { az, el };
+  let scene = () => [];
+  const btn = (text, title, fn) => {
+    const b = h("button", { type: "button", class: "view-btn", title, "aria-label": title, text });
+    b.addEventListener("click", () => { fn(); redraw(); });
+    return b;
+  };
+  const clampEl = () => { st.el = Math.max(-1.45, Math.min(1.45, st.el)); };
+  const bar = h("div", { class: "view-bar" },
+    btn("⟲", L.left, () => { st.az -= Math.PI / 12; }),
+    btn("⟳", L.right, () => { st.az += Math.PI / 12; }),
+    btn("⤒", L.up, () => { st.el = st.el > 1.0 ? 0.0 : st.el + Math.PI / 12; clampEl(); }),
+    btn(lang === "de" ? "Ansicht zurücksetzen" : "reset view", L.reset, () => { st.az = home.az; st.el = home.el; }),
+    h("span", { class: "view-hint", text: L.hint }));
+  bar.querySelector("button:last-of-type").classList.add("reset-view");
+  const el_ = h("div", { class: "view3d-wrap" }, svg, bar);
+  let drag = null;
+  svg.addEventListener("pointerdown", (e) => {
+    drag = { x: e.clientX, y: e.clientY, az: st.az, el: st.el };
+    svg.setPointerCapture(e.pointerId);
+    svg.classList.add("dragging");
+  });
+  svg.addEventListener("pointermove", (e) => {
+    if (!drag) return;
+    st.az = drag.az - (e.clientX - drag.x) * 0.01;
+    st.el = drag.el + (e.clientY - drag.y) * 0.01;
+    clampEl();
+    redraw();
+  });
+  const end = () => { drag = null; svg.classList.remove("dragging"); };
+  svg.addEventListener("pointerup", end);
+  svg.addEventListener("pointercancel", end);
+  svg.addEventListener("keydown", (e) => {
+    const k = { ArrowLeft: [-1, 0], ArrowRight: [1, 0], ArrowUp: [0, 1], ArrowDown: [0, -1] }[e.key];
+    if (!k) return;
+    e.preventDefault();
+    st.az += k[0] * Math.PI / 24;
+    st.el += k[1] * Math.PI / 24;
+    clampEl();
+    redraw();
+  });
+  const basis = () => {
+    const ca = Math.cos(st.az), sa = Math.sin(st.az), ce = Math.cos(st.el), se = Math.sin(st.el);
+    return { d: [ce * ca, ce * sa, se], r: [-sa, ca, 0], u: [-se * ca, -se * sa, ce] };
+  };
+  function redraw() {
+    const { d, r, u } = basis();
+    const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    const P = (p) => {
+      const q = V3.sub(p, center);
+      return [width / 2 + scale * dot(q, r), height / 2 - scale * dot(q, u)];
+    };
+    const depth = (p) => dot(V3.sub(p, center), d);
+    const items = [], labels = [];
+    for (const it of scene()) {
+      if (it.text) labels.push(it);
+      else if (it.path) {
+        for (let k = 1; k < it.path.length; k++) items.push({ ...it, path: undefined, line: [it.path[k - 1], it.path[k]] });
+      } else items.push(it);
+    }
+    const z = (it) => {
+      const pts = it.line || it.arrow || it.poly || [it.dot || it.ellipse.c];
+      return pts.reduce((acc, p) => acc + depth(p), 0) / pts.length + (it.lift || 0);
+    };
+    items.sort((a, b) => z(a) - z(b));
+    const out = [];
+    for (const it of items) {
+      if (it.line) {
+        const [[x1, y1], [x2, y2]] = it.line.map(P);
+        out.push(s("line", { x1, y1, x2, y2, stroke: it.color, "stroke-width": it.width || 1.2, "stroke-linecap": "round", ...(it.dash ? { "stroke-dasharray": it.dash } : {}), ...(it.opacity ? { "stroke-opacity": it.opacity } : {}) }));
+      } else if (it.poly) {
+        out.push(s("polygon", { points: it.poly.map((p) => P(p).join(",")).join(" "), fill: it.fill || "none", stroke: it.stroke || "none", "stroke-width": it.width || 1 }));
+      } else if (it.arrow) {
+        const [[x1, y1], [x2, y2]] = it.arrow.map(P);
+        out.push(arrow(x1, y1, x2, y2, it.color, it.width || 2.4));
+      } else if (it.dot) {
+        const [cx, cy] = P(it.dot);
+        out.push(s("circle", { cx, cy, r: it.r || 4, fill: it.color, stroke: "#fff", "stroke-width": 1.2 }));
+      } else if (it.ellipse) {
+        // outline of {c + R diag(a) s : |s| ≤ 1} under this projection: the 2×2 matrix J M Jᵀ
+        const { c, M } = it.ellipse;
+        const J = [r, u];
+        const m = [0, 1].map((i) => [0, 1].map((j) => dot(J[i], [0, 1, 2].map((k) => dot(M[k], J[j])))));
+        const l00 = Math.sqrt(Math.max(m[0][0], 1e-12)), l10 = m[1][0] / l00, l11 = Math.sqrt(Math.max(m[1][1] - l10 * l10, 0));
+        const [cx, cy] = P(c);
+        const pts = [];
+        for (let k = 0; k < 72; k++) {
+          const t = (k / 72) * 2 * Math.PI, a = Math.cos(t), b = Math.sin(t);
+          pts.push(`${cx + scale * l00 * a},${cy - scale * (l10 * a + l11 * b)}`);
+        }
+        out.push(s("polygon", { points: pts.join(" "), fill: it.fill, stroke: it.stroke || "none", "stroke-width": 1 }));
+      }
+    }
+    for (const it of labels) {
+      const [x, y] = P(it.text);
+      const size = it.size || 13;
+      const sub = it.sub ? s("tspan", { dy: size * 0.3, "font-size": size * 0.72, text: it.sub }) : null;
+      out.push(s("text", { x: x + (it.dx ?? 5), y: y + (it.dy ?? -5), fill: it.color || "#333", "font-size": size, "font-weight": it.weight || 650, class: "label3d" }, s("tspan", { text: it.label }), sub));
+    }
+    svg.replaceChildren(...out);
+  }
+  return {
+    el: el_, svg, view: st,
+    setScene(fn) { scene = fn; redraw(); },
+    setCenter(c, k) { center = c; if (k) scale = k; redraw(); },
+    redraw,
+  };
+}
+
+const unitAxes = [["x", [1, 0, 0], "#d62728"], ["y", [0, 1, 0], "#2ca02c"], ["z", [0, 0, 1], "#1f77b4"]];
+
+/** the three axes of a frame at origin o (columns of R), length len, labelled x_name …; thin when faint */
+function frameItems(o, R, len, name, { faint = false, color = null } = {}) {
+  const out = [];
+  for (let j = 0; j < 3; j++) {
+    const [ax, , c] = unitAxes[j];
+    const e = [R[0][j], R[1][j], R[2][j]];
+    const tip = V3.add(o, V3.mul(e, len));
+    out.push({ arrow: [o, tip], color: color || c, width: faint ? 1.3 : 1.8 });
+    if (!faint || name !== "C") out.push({ text: tip, label: ax, sub: name, color: color || c, size: faint ? 12 : 13.5 });
+  }
+  return out;
+}
+
+const EYE = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+
+// ---------------------------------------------------------------------------------------------------------
+// 1. a point in a rotating frame (lesson 2): v, Coriolis 2ω×v, centripetal ω×(ω×q), Euler ω̇×q, moving origin
+
+function rotatingFrame(root, cfg, { lang }) {
   const fmt = makeFmt(lang);
   const L = lang === "de"
-    ? { play: "Start", pause: "Pause", origin: "Ursprung von B bewegt sich (Kreisbahn)", cor: "Coriolis", cen: "Zentripetal", org: "Ursprung", tot: "Summe", trail: "Bahn in A" }
-    : { play: "Play", pause: "Pause", origin: "origin of B moves (on a circle)", cor: "Coriolis", cen: "centripetal", org: "origin", tot: "total", trail: "path in A" };
+    ? { play: "Start", pause: "Pause", origin: "Ursprung von B bewegt sich (Kreisbahn)", vel: "Relativgeschw. v", cor: "Coriolis 2ω×v", cen: "Zentripetal ω×(ω×q)", eul: "Euler ω̇×q", org: "Ursprung", tot: "Summe", trail: "Bahn in A", fig: "Punkt q im rotierenden System B" }
+    : { play: "Play", pause: "Pause", origin: "origin of B moves (on a circle)", vel: "relative velocity v", cor: "Coriolis 2ω×v", cen: "centripetal ω×(ω×q)", eul: "Euler ω̇×q", org: "origin", tot: "total", trail: "path in A", fig: "point q in the rotating frame B" };
   const w = slider({ name: "omega", label: "{}^A\\omega_B", min: -3, max: 3, step: 0.1, value: Number(cfg.omega ?? 1.5), unit: "rad/s", fmt });
+  const wd = slider({ name: "omegad", label: "{}^A\\dot\\omega_B", min: -2, max: 2, step: 0.1, value: Number(cfg.omegad ?? 0), unit: "rad/s²", fmt });
   const v = slider({ name: "v", label: "|{}^B\\vec v_q|", min: 0, max: 1, step: 0.05, value: Number(cfg.v ?? 0.4), unit: "m/s", fmt });
   const moving = h("input", { type: "checkbox", "data-param": "moving" });
   moving.checked = cfg.moving === "1";
   const play = h("button", { type: "button", class: "btn", text: L.pause });
-  const controls = h("div", { class: "widget-controls" }, w.el, v.el, h("label", { class: "check" }, moving, h("span", { text: L.origin })), play);
-  const W = 560, H = 420, scale = 150, acc = 22;
-  const canvas = h("canvas", { width: String(W * devicePixelRatio), height: String(H * devicePixelRatio), class: "anim", role: "img", "aria-label": "rotating frame" });
-  canvas.style.width = `${W}px`;
-  canvas.style.maxWidth = "100%";
+  const controls = h("div", { class: "widget-controls" }, w.el, wd.el, v.el, h("label", { class: "check" }, moving, h("span", { text: L.origin })), play);
+  const view = view3d({ width: 580, height: 440, scale: 185, center: [0, 0, 0.3], lang, label: L.fig });
   const read = h("table", { class: "widget-table" });
-  const legend = h("div", { class: "legend" });
-  for (const [k, c] of [["cor", COLORS.coriolis], ["cen", COLORS.inertial], ["org", COLORS.tool], ["tot", COLORS.total]]) {
-    legend.append(h("span", {}, h("i", { class: "swatch", style: `--part:${c}` }), ` ${L[k]}`));
+  const legend = h("div", { class: "legend legend-col" });
+  const C = { vel: COLORS.gravity, cor: COLORS.coriolis, cen: COLORS.inertial, eul: COLORS.friction, org: COLORS.tool, tot: COLORS.total };
+  for (const k of ["vel", "cor", "cen", "eul", "org", "tot"]) {
+    legend.append(h("span", { "data-legend": k }, h("i", { class: "swatch", style: `--part:${C[k]}` }), ` ${L[k]}`));
   }
-  root.replaceChildren(controls, h("div", { class: "widget-body" }, canvas, h("div", { class: "widget-side" }, legend, read)));
-  const g = canvas.getContext("2d");
-  g.scale(devicePixelRatio, devicePixelRatio);
-  let t = 0, r = 0.3, dir = 1, running = true, last = null;
-  const trail = [];
-  const R0 = 0.45, Om = 0.7;
+  legend.append(h("span", {}, h("i", { class: "swatch line", style: "--part:#9aa4b1" }), ` ${L.trail}`));
+  root.replaceChildren(controls, h("div", { class: "widget-body" }, view.el, h("div", { class: "widget-side" }, legend)), read);
+  // state: angle φ of B about z_A, ω(t) (ω̇ ≠ 0 speeds it up until |ω| = 3 rad/s, then ω̇ turns round),
+  // q at ᴮq = (r, 0, zq) sliding back and forth along x_B
+  let t = 0, phi = 0, om = w.value, omd = wd.value, r = 0.3, dir = 1, running = true, last = null;
+  const zq = 0.35, trail = [];
+  const R0 = 0.45, Om = 0.7, acc = 0.24, vel = 0.9, cap = 1.0;
   play.addEventListener("click", () => {
     running = !running;
     play.textContent = running ? L.pause : L.play;
     if (running) requestAnimationFrame(frame);
   });
-  const toPx = (x, y) => [W / 2 + x * scale, H / 2 - y * scale];
-  const draw = (terms, O, q) => {
-    g.clearRect(0, 0, W, H);
-    g.lineWidth = 1;
-    g.strokeStyle = "#c5ccd5";
-    g.beginPath();
-    g.moveTo(0, H / 2); g.lineTo(W, H / 2); g.moveTo(W / 2, 0); g.lineTo(W / 2, H);
-    g.stroke();
-    g.fillStyle = "#4f5866";
-    g.font = "13px system-ui, sans-serif";
-    g.fillText("x_A", W - 30, H / 2 - 6);
-    g.fillText("y_A", W / 2 + 6, 14);
-    g.strokeStyle = "#9aa4b1";
-    g.beginPath();
-    trail.forEach(([x, y], k) => (k ? g.lineTo(...toPx(x, y)) : g.moveTo(...toPx(x, y))));
-    g.stroke();
-    const phi = terms.phi;
-    const [ox, oy] = toPx(O[0], O[1]);
-    const [ex, ey] = toPx(O[0] + 1.15 * Math.cos(phi), O[1] + 1.15 * Math.sin(phi));
-    g.strokeStyle = "#0f5e63";
-    g.lineWidth = 4;
-    g.beginPath(); g.moveTo(ox, oy); g.lineTo(ex, ey); g.stroke();
-    g.lineWidth = 1.5;
-    const [yx, yy] = toPx(O[0] - 0.3 * Math.sin(phi), O[1] + 0.3 * Math.cos(phi));
-    g.beginPath(); g.moveTo(ox, oy); g.lineTo(yx, yy); g.stroke();
-    g.fillStyle = "#0f5e63";
-    g.fillText("x_B", ex + 4, ey);
-    g.fillText("y_B", yx + 4, yy);
-    g.beginPath(); g.arc(ox, oy, 4, 0, 2 * Math.PI); g.fill();
-    const [px, py] = toPx(q[0], q[1]);
-    const arrowTo = (vec, color) => {
-      const len = Math.hypot(vec[0], vec[1]) * acc;
-      const k = len > 170 ? 170 / len : 1;
-      const x2 = px + vec[0] * acc * k, y2 = py - vec[1] * acc * k;
-      g.strokeStyle = color; g.fillStyle = color; g.lineWidth = 2.5;
-      g.beginPath(); g.moveTo(px, py); g.lineTo(x2, y2); g.stroke();
-      const a = Math.atan2(y2 - py, x2 - px);
-      if (Math.hypot(x2 - px, y2 - py) > 6) {
-        g.beginPath(); g.moveTo(x2, y2);
-        g.lineTo(x2 - 9 * Math.cos(a - 0.4), y2 - 9 * Math.sin(a - 0.4));
-        g.lineTo(x2 - 9 * Math.cos(a + 0.4), y2 - 9 * Math.sin(a + 0.4));
-        g.fill();
-      }
-    };
-    arrowTo(terms.coriolis, COLORS.coriolis);
-    arrowTo(terms.centripetal, COLORS.inertial);
-    if (moving.checked) arrowTo(terms.origin, COLORS.tool);
-    arrowTo(terms.total, COLORS.total);
-    g.fillStyle = "#d62728";
-    g.beginPath(); g.arc(px, py, 7, 0, 2 * Math.PI); g.fill();
+  const state = () => {
+    const c = Math.cos(phi), sn = Math.sin(phi);
+    const R = [[c, -sn, 0], [sn, c, 0], [0, 0, 1]];
+    const O = moving.checked ? [R0 * Math.cos(Om * t) - R0, R0 * Math.sin(Om * t), 0] : [0, 0, 0];
+    const a0 = moving.checked ? [-Om * Om * R0 * Math.cos(Om * t), -Om * Om * R0 * Math.sin(Om * t), 0] : [0, 0, 0];
+    const vb = dir * v.value;
+    const Rq = [c * r, sn * r, zq], Rv = [c * vb, sn * vb, 0];
+    const wv = [0, 0, om], wdv = [0, 0, omd];
+    const coriolis = V3.mul(V3.cross(wv, Rv), 2);
+    const centripetal = V3.cross(wv, V3.cross(wv, Rq));
+    const euler = V3.cross(wdv, Rq);
+    const total = V3.add(V3.add(a0, euler), V3.add(coriolis, centripetal));
+    return { R, O, q: V3.add(O, Rq), Rv, wv, terms: { velocity: Rv, coriolis, centripetal, euler, origin: a0, total, omega: om } };
+  };
+  let st = state();
+  const scene = () => {
+    const { R, O, q, terms } = st;
+    const items = [];
+    // A: fixed, with a faint disc in its x-y plane
+    items.push(...frameItems([0, 0, 0], EYE, 1.25, "A", { faint: true, color: "#6b7686" }));
+    const ring = [];
+    for (let k = 0; k <= 60; k++) ring.push([1.2 * Math.cos((k / 60) * 2 * Math.PI), 1.2 * Math.sin((k / 60) * 2 * Math.PI), 0]);
+    items.push({ path: ring, color: "#c5ccd5", width: 1 });
+    // B: a translucent platform in its x-y plane, its axes, ω along z_B
+    const P = (x, y, zz = 0) => V3.add(O, [R[0][0] * x + R[0][1] * y, R[1][0] * x + R[1][1] * y, zz]);
+    items.push({ poly: [P(-0.5, -0.5), P(1.1, -0.5), P(1.1, 0.5), P(-0.5, 0.5)], fill: "rgba(15,94,99,0.07)", stroke: "rgba(15,94,99,0.35)", lift: -5 });
+    items.push(...frameItems(O, R, 0.6, "B", { color: "#0f5e63" }));
+    const wTip = V3.add(O, [0, 0, (0.75 + 0.2 * Math.abs(terms.omega)) * (terms.omega < 0 ? -1 : 1)]);
+    items.push({ arrow: [O, wTip], color: "#5b3b8c", width: 3.2 });
+    items.push({ text: wTip, label: "ω", color: "#5b3b8c", size: 15, dx: 6, dy: 4 });
+    // q's line in B (where it slides), its stem down to B's plane, its path in A
+    items.push({ line: [P(0.15, 0, zq), P(1.0, 0, zq)], color: "#0f5e63", dash: "5 4", width: 1.2 });
+    items.push({ line: [P(r, 0, 0), q], color: "#9aa4b1", dash: "2 3", width: 1 });
+    if (trail.length > 1) items.push({ path: trail, color: "#9aa4b1", width: 1.2 });
+    // the vectors at q
+    const vecs = [["velocity", C.vel, vel, "v"], ["coriolis", C.cor, acc, ""], ["centripetal", C.cen, acc, ""], ["euler", C.eul, acc, ""], ["origin", C.org, acc, ""], ["total", C.tot, acc, "a"]];
+    for (const [key, color, k, lab] of vecs) {
+      if (key === "origin" && !moving.checked) continue;
+      const d = V3.scaled(terms[key], k, cap);
+      if (V3.norm(d) < 1e-3) continue;
+      // v (a velocity, thin) on top: it is often collinear with the centripetal term
+      const vLike = key === "velocity";
+      items.push({ arrow: [q, V3.add(q, d)], color, width: vLike ? 1.7 : key === "total" ? 2.8 : 2.4, lift: vLike ? 0.015 : 0.01 });
+      if (lab) items.push({ text: V3.add(q, d), label: lab, color, size: 13 });
+    }
+    items.push({ dot: q, r: 6.5, color: "#d62728", lift: 0.02 });
+    items.push({ text: q, label: "q", color: "#d62728", dx: -14, dy: -8, size: 14 });
+    items.push({ dot: O, r: 3.5, color: "#0f5e63" });
+    return items;
   };
   const table = (terms) => {
+    const v3 = (x, u) => `(${fmt(x[0], 2)}; ${fmt(x[1], 2)}; ${fmt(x[2], 2)}) ${u}`;
     const rows = [
+      ["{}^A\\omega_B", terms.omega, `${fmt(terms.omega, 2)} rad/s`],
+      ["{}^A_BR\\,{}^B\\vec v_q", terms.velocity, v3(terms.velocity, "m/s")],
       ["2\\,{}^A\\vec\\omega_B\\times{}^A_BR\\,{}^B\\vec v_q", terms.coriolis],
       ["{}^A\\vec\\omega_B\\times({}^A\\vec\\omega_B\\times{}^A_BR\\,{}^B\\vec q)", terms.centripetal],
+      ["{}^A\\dot{\\vec\\omega}_B\\times{}^A_BR\\,{}^B\\vec q", terms.euler],
       ["{}^A\\dot{\\vec v}_{O_B}", terms.origin],
       ["{}^A\\dot{\\vec v}_q", terms.total],
     ];
-    read.replaceChildren(...rows.map(([lab, vec]) => h("tr", {}, tex(h("th"), lab),
-      cellValue(h("td", { class: "num", text: `(${fmt(vec[0], 2)}; ${fmt(vec[1], 2)}) m/s²` }), vec))));
-  };
-  const state = () => {
-    const om = w.value;
-    const phi = om * t;
-    const c = Math.cos(phi), sn = Math.sin(phi);
-    const O = moving.checked ? [R0 * Math.cos(Om * t) - R0, R0 * Math.sin(Om * t)] : [0, 0];
-    const a0 = moving.checked ? [-Om * Om * R0 * Math.cos(Om * t), -Om * Om * R0 * Math.sin(Om * t)] : [0, 0];
-    const vb = dir * v.value;
-    const Rq = [c * r, sn * r], Rv = [c * vb, sn * vb];
-    const coriolis = [-2 * om * Rv[1], 2 * om * Rv[0]]; // 2 ω e_z × R·ᴮv
-    const centripetal = [-om * om * Rq[0], -om * om * Rq[1]]; // ω × (ω × R·ᴮq)
-    const total = [a0[0] + coriolis[0] + centripetal[0], a0[1] + coriolis[1] + centripetal[1]];
-    return { phi, O, q: [O[0] + Rq[0], O[1] + Rq[1]], terms: { phi, coriolis, centripetal, origin: a0, total } };
+    read.replaceChildren(...rows.map(([lab, vec, text]) => h("tr", {}, tex(h("th"), lab),
+      cellValue(h("td", { class: "num", text: text ?? v3(vec, "m/s²") }), vec))));
   };
   let tick = 0;
   function frame(now) {
@@ -231,24 +377,34 @@ function rotatingFrame(root, cfg, { lang, ui }) {
     last = now;
     if (running) {
       t += dt;
+      om += omd * dt;
+      if (Math.abs(om) > 3) { om = Math.sign(om) * 3; omd = -omd; }
+      phi += om * dt;
       r += dir * v.value * dt;
       if (r > 1.0) { r = 1.0; dir = -1; }
       if (r < 0.15) { r = 0.15; dir = 1; }
     }
-    const st = state();
+    st = state();
     trail.push(st.q);
     if (trail.length > 420) trail.shift();
-    draw(st.terms, st.O, st.q);
+    view.redraw();
     if (tick++ % 6 === 0) table(st.terms);
     if (running) requestAnimationFrame(frame);
     else last = null;
   }
-  for (const inp of [w.input, v.input, moving]) inp.addEventListener("input", () => { trail.length = 0; if (!running) frame(performance.now()); });
+  view.setScene(scene);
+  const changed = () => {
+    om = w.value;
+    omd = wd.value;
+    trail.length = 0;
+    if (!running) frame(performance.now());
+  };
+  for (const inp of [w.input, wd.input, v.input, moving]) inp.addEventListener("input", changed);
   requestAnimationFrame(frame);
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// 2. the lecture's cuboid (lesson 3): ᴬI, ᶜI, Steiner, principal axes
+// 2. the lecture's cuboid (lesson 3): ᴬI, ᶜI, Steiner, principal axes, the equivalent inertia ellipsoid
 
 function iso([x, y, z], k, cx, cy) {
   return [cx + (x - y) * 0.866 * k, cy + (x + y) * 0.5 * k - z * k];
@@ -256,73 +412,113 @@ function iso([x, y, z], k, cx, cy) {
 
 function cuboidWidget(root, cfg, { lang }) {
   const fmt = makeFmt(lang);
+  const L = lang === "de"
+    ? { pa: "Hauptachsen von ᴬI (durch A)", pc: "Hauptachsen von ᶜI (durch C)", ell: "Trägheitsellipsoid (gleiche m und ᶜI)", fig: "Quader mit Hauptachsen und Trägheitsellipsoid", semi: "Halbachsen" }
+    : { pa: "principal axes of ᴬI (through A)", pc: "principal axes of ᶜI (through C)", ell: "inertia ellipsoid (same m and ᶜI)", fig: "cuboid with principal axes and inertia ellipsoid", semi: "semi-axes" };
   const sl = [
     slider({ name: "w", label: "w", min: 0.1, max: 3, step: 0.1, value: Number(cfg.w ?? 1), unit: "m", fmt }),
     slider({ name: "l", label: "l", min: 0.1, max: 3, step: 0.1, value: Number(cfg.l ?? 2), unit: "m", fmt }),
     slider({ name: "h", label: "h", min: 0.1, max: 3, step: 0.1, value: Number(cfg.h ?? 3), unit: "m", fmt }),
     slider({ name: "m", label: "m", min: 1, max: 20, step: 1, value: Number(cfg.m ?? 12), unit: "kg", fmt }),
   ];
-  const svg = s("svg", { viewBox: "0 0 420 360", class: "iso", role: "img" });
+  const COL = { pa: COLORS.coriolis, pc: COLORS.tool, ell: "#0f5e63" };
+  const toggle = (key, on) => {
+    const box = h("input", { type: "checkbox", "data-param": key });
+    box.checked = on;
+    return { box, el: h("label", { class: "check" }, box, h("i", { class: "swatch", style: `--part:${COL[key]}` }), h("span", { text: L[key] })) };
+  };
+  const showA = toggle("pa", cfg.principal_a !== "0");
+  const showC = toggle("pc", cfg.principal_c === "1");
+  const showE = toggle("ell", cfg.ellipsoid !== "0");
+  const view = view3d({ width: 440, height: 400, scale: 60, az: 0.75, el: 0.38, lang, label: L.fig });
   const mats = h("div", { class: "matrices" });
+  const legend = h("div", { class: "legend legend-col" },
+    showA.el, showC.el, showE.el);
   root.replaceChildren(h("div", { class: "widget-controls" }, ...sl.map((x) => x.el)),
-    h("div", { class: "widget-body" }, svg, mats));
+    h("div", { class: "widget-body" }, h("div", { class: "view-col" }, view.el, legend), mats));
   const get = latest((b) => api("/api/lessons/widgets/cuboid", b));
   const matBlock = (key, label, M, note = "") => {
     const box = h("div", { class: "matrix-block", "data-matrix": key });
     cellValue(box, M);
-    box.append(tex(h("div"), `${label} = ${texMatrix(M, lang, 2)}\\,\\mathrm{kg\\,m^2}`, true));
+    // a long label goes on its own line, the matrix below it (keeps the block narrow)
+    const src = label.length > 40
+      ? `\\begin{aligned}&${label}\\\\&\\quad= ${texMatrix(M, lang, 2)}\\,\\mathrm{kg\\,m^2}\\end{aligned}`
+      : `${label} = ${texMatrix(M, lang, 2)}\\,\\mathrm{kg\\,m^2}`;
+    box.append(tex(h("div"), src, true));
     if (note) box.append(h("p", { class: "hint", text: note }));
     return box;
   };
+  let d = null;
+  const scene = () => {
+    if (!d) return [];
+    const [w, l, hh] = sl.slice(0, 3).map((x) => x.value);
+    const big = Math.max(w, l, hh);
+    const items = [];
+    const corners = [[0, 0, 0], [w, 0, 0], [w, l, 0], [0, l, 0], [0, 0, hh], [w, 0, hh], [w, l, hh], [0, l, hh]];
+    for (const f of [[0, 1, 2, 3], [4, 5, 6, 7], [0, 1, 5, 4], [3, 2, 6, 7], [0, 3, 7, 4], [1, 2, 6, 5]]) {
+      items.push({ poly: f.map((i) => corners[i]), fill: "rgba(15,94,99,0.07)" });
+    }
+    for (const [a, b] of [[0, 1], [1, 2], [2, 3], [3, 0], [4, 5], [5, 6], [6, 7], [7, 4], [0, 4], [1, 5], [2, 6], [3, 7]]) {
+      items.push({ line: [corners[a], corners[b]], color: "#0f5e63", width: 1.3, opacity: 0.85 });
+    }
+    const c = d.u_c;
+    items.push(...frameItems([0, 0, 0], EYE, Math.max(0.6, 0.4 * big), "A"));
+    items.push(...frameItems(c, EYE, Math.max(0.35, 0.18 * big), "C", { faint: true, color: "#7a8494" }));
+    const axisLines = (o, R, len, color, tag, dash) => {
+      for (let j = 0; j < 3; j++) {
+        const e = [R[0][j], R[1][j], R[2][j]];
+        const a = V3.add(o, V3.mul(e, -len * 0.35)), b = V3.add(o, V3.mul(e, len));
+        items.push({ line: [a, b], color, width: 2.4, ...(dash ? { dash } : {}) });
+        items.push({ text: b, label: `${j + 1}`, sub: tag, color, size: 13.5 });
+      }
+    };
+    if (showA.box.checked) axisLines([0, 0, 0], d.principal_corner.axes, 0.9 * big, COL.pa, "A", null);
+    if (showC.box.checked) axisLines(c, d.principal_center.axes, 0.75 * big, COL.pc, "C", "6 3");
+    if (showE.box.checked && d.ellipsoid) {
+      const { semi_axes: a, axes: R } = d.ellipsoid;
+      const col = (j) => [R[0][j], R[1][j], R[2][j]];
+      // the silhouette (faint fill) and the three principal ellipses (wireframe)
+      const M = [0, 1, 2].map((i) => [0, 1, 2].map((k) => a.reduce((acc, ak, j) => acc + R[i][j] * ak * ak * R[k][j], 0)));
+      items.push({ ellipse: { c, M }, fill: "rgba(15,94,99,0.10)", lift: -0.02 });
+      for (const [i, j] of [[0, 1], [1, 2], [0, 2]]) {
+        const ring = [];
+        for (let k = 0; k <= 64; k++) {
+          const t = (k / 64) * 2 * Math.PI;
+          ring.push(V3.add(c, V3.add(V3.mul(col(i), a[i] * Math.cos(t)), V3.mul(col(j), a[j] * Math.sin(t)))));
+        }
+        items.push({ path: ring, color: COL.ell, width: 1.8 });
+      }
+    }
+    items.push({ dot: [0, 0, 0], r: 4, color: "#222" }, { text: [0, 0, 0], label: "A", color: "#222", dx: 7, dy: 17, size: 14 });
+    items.push({ dot: c, r: 4, color: "#222" }, { text: c, label: "C", color: "#222", dx: 7, dy: 15, size: 14 });
+    return items;
+  };
+  view.setScene(scene);
+  for (const t of [showA.box, showC.box, showE.box]) t.addEventListener("change", () => view.redraw());
   const update = async () => {
     const [w, l, hh, m] = sl.map((x) => x.value);
-    let d;
+    let res;
     try {
-      d = await get({ m, w, l, h: hh });
+      res = await get({ m, w, l, h: hh });
     } catch (exc) {
       mats.replaceChildren(h("p", { class: "error-line", text: exc.message }));
       return;
     }
-    if (!d) return;
-    // drawing
-    const k = 150 / Math.max(w, l, hh, 1);
-    const cx = 210, cy = 200;
-    const P = (p) => iso(p, k * 0.75, cx, cy);
-    svg.replaceChildren();
-    const corners = [[0, 0, 0], [w, 0, 0], [w, l, 0], [0, l, 0], [0, 0, hh], [w, 0, hh], [w, l, hh], [0, l, hh]];
-    const faces = [[4, 5, 6, 7], [1, 2, 6, 5], [3, 2, 6, 7]];
-    for (const f of faces) {
-      svg.append(s("polygon", { points: f.map((i) => P(corners[i]).join(",")).join(" "), fill: "rgba(15,94,99,0.10)", stroke: "#0f5e63", "stroke-width": 1.2 }));
-    }
-    for (const [a, b] of [[0, 1], [0, 3], [0, 4]]) {
-      const [x1, y1] = P(corners[a]), [x2, y2] = P(corners[b]);
-      svg.append(s("line", { x1, y1, x2, y2, stroke: "#0f5e63", "stroke-dasharray": "4 3" }));
-    }
-    const [ax, ay] = P([0, 0, 0]);
-    const axes = [["x_A", [1, 0, 0], "#d62728"], ["y_A", [0, 1, 0], "#2ca02c"], ["z_A", [0, 0, 1], "#1f77b4"]];
-    for (const [name, dir, c] of axes) {
-      const [x2, y2] = P(dir.map((t) => t * Math.max(w, l, hh) * 1.25));
-      svg.append(arrow(ax, ay, x2, y2, c, 1.6, name));
-    }
-    const R = d.principal_corner.axes;
-    for (let j = 0; j < 3; j++) {
-      const dir = [R[0][j], R[1][j], R[2][j]].map((t) => t * Math.max(w, l, hh) * 0.9);
-      const [x2, y2] = P(dir);
-      svg.append(s("line", { x1: ax, y1: ay, x2, y2, stroke: "#ff7f0e", "stroke-width": 2.5 }));
-      svg.append(s("text", { x: x2 + 4, y: y2, fill: "#ff7f0e", "font-size": 12, "font-weight": 700, text: `${j + 1}` }));
-    }
-    const [ccx, ccy] = P(d.u_c);
-    svg.append(s("circle", { cx: ccx, cy: ccy, r: 4.5, fill: "#222" }));
-    svg.append(s("text", { x: ccx + 6, y: ccy - 4, "font-size": 13, text: "C" }));
-    svg.append(s("text", { x: ax - 16, y: ay + 16, "font-size": 13, text: "A" }));
+    if (!res) return;
+    d = res;
+    const big = Math.max(w, l, hh);
+    view.setCenter(d.u_c, 172 / big);
     // matrices
     const pm = d.principal_corner.moments;
+    const ea = d.ellipsoid.semi_axes;
     mats.replaceChildren(
       matBlock("I_corner", "{}^A I", d.I_corner),
       matBlock("I_center", "{}^C I", d.I_center),
       matBlock("steiner_term", "m\\,({}^A\\vec u_C^T\\,{}^A\\vec u_C\\,E_3 - {}^A\\vec u_C\\,{}^A\\vec u_C^T)", d.steiner_term),
       cellValue(tex(h("div", { class: "matrix-block", "data-matrix": "principal" }),
-        `I_1, I_2, I_3 = ${pm.map((x) => texNum(x, lang)).join(",\\; ")}\\;\\mathrm{kg\\,m^2}`, true), pm),
+        `{}^A I:\\; I_1, I_2, I_3 = ${pm.map((x) => texNum(x, lang, 2)).join(",\\; ")}\\;\\mathrm{kg\\,m^2}`, true), pm),
+      cellValue(tex(h("div", { class: "matrix-block", "data-vector": "ellipsoid" }),
+        `\\begin{aligned}&\\text{${L.semi}}\\; a_k = \\sqrt{\\tfrac{5}{2m}\\,(\\operatorname{tr}{}^C I-2\\,{}^C I_k)}\\\\&\\quad= ${ea.map((x) => texNum(x, lang, 2)).join(",\\; ")}\\,\\mathrm{m}\\end{aligned}`, true), ea),
     );
   };
   for (const x of sl) x.input.addEventListener("input", update);

@@ -143,3 +143,55 @@ def test_newton_euler_solution_opens_the_stepper_where_the_answer_differs(base_u
     assert "mode=ne" in href and "step=forward.vd_c.1" in href
     assert card.locator(".field-row[data-key='forward.vd.1']").get_attribute("class").count("right") == 1
     card.screenshot(path=str(ARTIFACTS / "lessons-6-stepper-link.png"))
+
+
+def test_3d_widgets_rotate_and_show_the_inertia_ellipsoid(base_url, context):
+    """Lesson 3's cuboid and lesson 2's rotating frame are SVG 3-D views: drag / arrow keys / reset."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    _stub_lab(context)
+    page = context.new_page()
+    page.set_viewport_size({"width": 1280, "height": 900})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(f"{base_url}/lessons/inertia?lang=en", wait_until="domcontentloaded")
+    _ready(page)
+    cub = page.locator(".widget[data-widget=cuboid]")
+    page.wait_for_function(
+        "document.querySelector('.widget[data-widget=cuboid] [data-vector=ellipsoid]') !== null"
+    )
+    semi = json.loads(cub.locator("[data-vector=ellipsoid]").get_attribute("data-value"))
+    assert semi == pytest.approx([1.9365, 1.2910, 0.6455], abs=1e-3)  # √(5/12)·(h, l, w)
+    svg = cub.locator("svg.view3d")
+    before = svg.inner_html()
+    svg.focus()
+    page.keyboard.press("ArrowLeft")
+    assert svg.inner_html() != before, "arrow key rotates the view"
+    cub.locator("button.reset-view").click()
+    assert svg.inner_html() == before, "reset view restores it"
+    n_lines = svg.locator("line").count()
+    cub.locator("input[data-param=ell]").uncheck()
+    assert svg.locator("line").count() < n_lines - 100, "the ellipsoid's three principal ellipses are gone"
+    # the Steiner block fits its column (it used to be cut off)
+    widths = page.evaluate(
+        "[...document.querySelectorAll('.widget[data-widget=cuboid] .matrix-block .katex-display')]"
+        ".map(k => k.scrollWidth - k.clientWidth)"
+    )
+    assert widths and max(widths) <= 1, widths
+    cub.screenshot(path=str(ARTIFACTS / "lessons-cuboid-3d.png"))
+
+    page.goto(f"{base_url}/lessons/acceleration?lang=de", wait_until="domcontentloaded")
+    _ready(page)
+    rf = page.locator(".widget[data-widget=rotating-frame]")
+    svg = rf.locator("svg.view3d")
+    svg.wait_for()
+    rf.locator("button.btn").click()  # pause, so the drawing only changes by rotating
+    before = svg.inner_html()
+    box = svg.bounding_box()
+    page.mouse.move(box["x"] + 200, box["y"] + 200)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 320, box["y"] + 230, steps=4)
+    page.mouse.up()
+    assert svg.inner_html() != before, "dragging rotates the view"
+    assert rf.locator("th").count() == 7 and "Coriolis" in rf.locator(".legend").inner_text()
+    rf.screenshot(path=str(ARTIFACTS / "lessons-rotating-frame-3d.png"))
+    assert not errors, errors
