@@ -20,7 +20,7 @@ def _serve(args: argparse.Namespace) -> int:
     print(f"RoboDyn Lab: open {url}  (Ctrl+C stops)", flush=True)
     if args.open:
         threading.Timer(1.5, webbrowser.open, args=(url,)).start()
-    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, ws="websockets")
+    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, ws="websockets-sansio")
     return 0
 
 

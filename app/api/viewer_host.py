@@ -8,6 +8,8 @@ websocket path, and on connect the viser client is attached to that session's sc
 
 from __future__ import annotations
 
+import contextlib
+import io
 import logging
 import threading
 from importlib.resources import files
@@ -46,7 +48,10 @@ class ViewerHost:
         self._index_html: str | None = None
 
     def start(self) -> None:
-        self.server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+        # viser prints a banner with its own loopback URL; students and lecturers use the app's URL
+        # (the viewer is embedded in the lab), so keep that port out of sight
+        with contextlib.redirect_stdout(io.StringIO()):
+            self.server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
         self.server.on_client_connect(self._on_connect)
         self.server.on_client_disconnect(self._on_disconnect)
 
@@ -167,7 +172,7 @@ def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
                 await upstream.close()
                 try:
                     await ws.close()
-                except RuntimeError:
+                except (RuntimeError, WebSocketDisconnect):  # the browser closed it already
                     pass
 
     return router
