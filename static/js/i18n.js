@@ -106,3 +106,28 @@ export function bindLangButtons(root = document) {
     btn.addEventListener("click", () => setLang(btn.dataset.langButton));
   }
 }
+
+// The server's error texts are English. For the messages a student meets most (bad joint values),
+// a German rendering; anything else is shown as the server wrote it.
+const DETAIL_DE = [
+  [/^(\w[\w.]*)\[(\d+)\] = (\S+) is outside the allowed range \[(\S+), (\S+)\]$/,
+    (m) => `${m[1]}[${m[2]}] = ${m[3]} liegt außerhalb des zulässigen Bereichs [${m[4]}, ${m[5]}]`],
+  [/^(\w[\w.]*)\[(\d+)\] is not a finite number \(NaN or infinity\)$/,
+    (m) => `${m[1]}[${m[2]}] ist keine endliche Zahl (NaN oder unendlich)`],
+  [/^(\w[\w.]*) must have (\d+) entries, got (.+)$/,
+    (m) => `${m[1]} muss ${m[2]} Einträge haben, hat aber ${m[3]}`],
+  [/^(\w[\w.]*) is missing; expected (\d+) numbers$/, (m) => `${m[1]} fehlt; erwartet werden ${m[2]} Zahlen`],
+  [/^unknown robot '(.*)'$/, (m) => `unbekannter Roboter '${m[1]}'`],
+  [/^unknown session '(.*)'$/, (m) => `unbekannte Sitzung '${m[1]}'`],
+];
+
+/** A server error text in the page's language (German for the common cases, else unchanged). */
+export function translateDetail(detail) {
+  if (current !== "de" || typeof detail !== "string") return detail;
+  for (const [re, fn] of DETAIL_DE) {
+    const m = detail.match(re);
+    if (m) return fn(m);
+  }
+  return detail;
+}
+

@@ -5,7 +5,7 @@
 // was rendered already (latest value wins on the client too) → window.__robodyn.lastRender.
 
 import { api, ApiError, findUserRobot, ensureRobot } from "./api.js";
-import { initI18n, t, getLang, bindLangButtons, apply as applyI18n } from "./i18n.js";
+import { initI18n, t, getLang, bindLangButtons, apply as applyI18n, translateDetail } from "./i18n.js";
 import { jointString } from "./joints.js";
 import { loadParts } from "./parts.js";
 import { parseNumber } from "./format.js";
@@ -44,7 +44,7 @@ function robotIdFromPath() {
 function showServerError(detail) {
   const el = $("#error-line");
   if (detail) {
-    el.textContent = t("error.server", { detail });
+    el.textContent = t("error.server", { detail: translateDetail(detail) });
     el.hidden = false;
   } else {
     el.hidden = true;

@@ -309,3 +309,14 @@ def test_older_answers_never_overwrite_newer_ones(page, api):
     assert page.evaluate("() => window.__robodyn.lastRender.seq") == hook["lastRender"]["seq"]
     assert numbers(page) == newest
     assert_numbers_match(newest, api_dynamics(api, "lecture-2link", hook["lastSent"]))
+
+
+def test_server_errors_in_german(page):
+    open_lab(page, "/lab/lecture-2link?units=rad&lang=de")
+    settled(page)
+    page.locator('input[data-field="q"][data-joint="1"]').fill("9")
+    settled(page)
+    err = page.locator("#error-line")
+    err.wait_for(state="visible")
+    text = err.inner_text()
+    assert "q[1] = 9 liegt außerhalb des zulässigen Bereichs" in text, text
