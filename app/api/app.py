@@ -113,13 +113,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def unknown_robot(_: Request, exc: UnknownRobot):
         return JSONResponse({"detail": str(exc)}, status_code=404)
 
-    @app.exception_handler(ModelError)
-    async def bad_model(_: Request, exc: ModelError):
+    async def unprocessable(_: Request, exc: Exception):  # a bad model or state: say what was wrong
         return JSONResponse({"detail": str(exc)}, status_code=422)
 
-    @app.exception_handler(StateError)
-    async def bad_state(_: Request, exc: StateError):
-        return JSONResponse({"detail": str(exc)}, status_code=422)
+    app.add_exception_handler(ModelError, unprocessable)
+    app.add_exception_handler(StateError, unprocessable)
 
     @app.exception_handler(RequestValidationError)
     async def bad_request(_: Request, exc: RequestValidationError):
