@@ -14,6 +14,7 @@ from app.dynamics import ne_steps
 from app.dynamics.chain import Robot
 from app.dynamics.decomposition import Workspace, decompose, workspace
 from app.dynamics.newton_euler import UNITS, newton_euler
+from app.dynamics.simulate import forward_dynamics
 from app.dynamics.validate import StateError, check_vector
 
 #: Bounds on a state that make sense for a teaching robot; beyond them a number is a typo or an attack.
@@ -132,8 +133,6 @@ def rnea_export(robot: Robot, state: State, fmt: str) -> tuple[str, str]:
 
 def forward(robot: Robot, q, qd, tau, *, gravity=None, friction=None) -> dict:
     """The direct problem: q̈ from q, q̇, τ (with friction Rq̇)."""
-    from app.dynamics.simulate import forward_dynamics
-
     n = robot.dof
     state = parse_state(robot, q, qd, need_qdd=False, gravity=gravity, friction=friction)
     tau_v = check_vector("tau", tau, n, lower=-MAX_TAU, upper=MAX_TAU)
