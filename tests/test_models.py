@@ -150,7 +150,7 @@ def test_branching_trees_are_refused():
 
 # --- purity of the core ----------------------------------------------------------------------------
 
-# defusedxml: the safe XML parser for untrusted URDF text (a parser, not a web or viewer module)
+# app.notation: the notation table (stdlib only); defusedxml: the safe XML parser for untrusted URDF text (a parser, not a web or viewer module)
 ALLOWED = {"numpy", "pinocchio", "sympy", "numba", "defusedxml", "__future__"} | set(sys.stdlib_module_names)
 
 
@@ -166,4 +166,5 @@ def test_dynamics_core_imports_only_numpy_pinocchio_sympy_numba():
                 names = [node.module or ""]
             for name in names:
                 top = name.split(".")[0]
-                assert top in ALLOWED or name.startswith("app.dynamics"), f"{path.name} imports {name}"
+                ok = top in ALLOWED or name.startswith("app.dynamics") or name == "app.notation"
+                assert ok, f"{path.name} imports {name}"
