@@ -9,7 +9,7 @@ import pytest
 
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
-from app.dynamics.ne_steps import explain, from_csv, lecture_example_symbols, to_csv, to_json, to_latex
+from app.explain.ne_steps import explain, from_csv, lecture_example_symbols, to_csv, to_json, to_latex
 from app.dynamics.newton_euler import newton_euler
 
 from .conftest import assert_close, random_state

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from app.dynamics import ne_steps
+from app.explain import ne_steps
 from app.dynamics.chain import Robot
 from app.dynamics.decomposition import Workspace, decompose, workspace
 from app.dynamics.newton_euler import UNITS, newton_euler

@@ -15,7 +15,7 @@ import numpy as np
 from app.dynamics import inertia
 from app.dynamics.chain import frame_poses, rot_z
 from app.dynamics.library import builtin_robot
-from app.dynamics.ne_steps import explain
+from app.explain.ne_steps import explain
 from app.dynamics.newton_euler import newton_euler
 
 from .exercises import ExerciseError, Field, Instance, Mistake

@@ -285,7 +285,7 @@ def _ne(spec: Spec) -> Quantity:
 
 
 def _ne_tex(spec: Spec) -> Quantity:
-    from app.dynamics.ne_steps import explain
+    from app.explain.ne_steps import explain
 
     robot = _robot(spec)
     st = state(spec, robot)

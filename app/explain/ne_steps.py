@@ -18,8 +18,8 @@ import json
 
 import numpy as np
 
-from .chain import Robot, frame_poses
-from .newton_euler import UNITS, Trace, base_acceleration
+from app.dynamics.chain import Robot, frame_poses
+from app.dynamics.newton_euler import UNITS, Trace, base_acceleration
 
 SLIDE_NOTES = {
     "backward.n": {
