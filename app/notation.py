@@ -159,3 +159,39 @@ def name(key: str, lang: str, i: int = 0, prismatic: bool = False) -> str:
     q = QUANTITIES[key]
     text = (q.name_prismatic if prismatic else q.name)[lang]
     return text.replace("{next}", str(i + 1)).replace("{sub}", sub(i + 1))
+
+
+def generic_symbol(key: str) -> str:
+    """The symbol with the generic index i, as in the lecture's tables: ⁱω_i, ⁱv̇_Ci, τ_{i+1}, ⁱu_{i+1}."""
+    if key in GEOMETRY:
+        return GEOMETRY[key]["plain"]
+    q = QUANTITIES[key]
+    if q.scalar:
+        return f"{q.plain}_{{i+1}}"
+    return f"ⁱ{q.plain}_{'Ci' if q.centre else 'i'}"
+
+
+def markdown_table() -> str:
+    """README's notation table, generated from the JSON (a test holds README to it)."""
+    rows = ["| symbol | code name | frame | unit |", "| --- | --- | --- | --- |"]
+    for key, q in sorted(QUANTITIES.items(), key=lambda kv: (kv[1].pass_ != "forward", kv[1].order)):
+        if q.scalar:
+            where = q.frame.replace("{next}", "i+1")
+            unit_text = f"{q.unit} or {q.unit_prismatic}" if q.unit != q.unit_prismatic else q.unit
+        else:
+            where = f"{q.frame}, at {'origin i' if q.point == 'origin' else 'the centre of mass C_i'}"
+            unit_text = q.unit
+        note = _DATA_BY_KEY[key].get("note", {}).get("en")
+        if note:
+            where += f" ({note})"
+        rows.append(f"| {generic_symbol(key)} | `{key}` | {where} | {unit_text} |")
+    for key, g in GEOMETRY.items():
+        rows.append(f"| {g['plain']} | `{key}` | {g['frame']}: {g['name']['en']} | {g['unit']['si']} |")
+    return "\n".join(rows)
+
+
+_DATA_BY_KEY: dict[str, dict] = {q["key"]: q for q in _DATA["quantities"]}
+
+
+if __name__ == "__main__":  # python -m app.notation  → README's notation table
+    print(markdown_table())
