@@ -27,6 +27,7 @@ run: $(STAMP)
 
 test: $(STAMP) browser
 	$(BIN)/ruff check app tests bench
+	$(BIN)/ruff format --check app tests bench
 	$(BIN)/python -m pytest -q $(PYTEST_ARGS)
 
 lint: $(STAMP)
