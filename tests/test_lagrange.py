@@ -20,22 +20,46 @@ import sympy as sp
 
 from app.dynamics.decomposition import coriolis_matrix_teaching
 from app.dynamics.dh import robot_from_dh
-from app.dynamics.lagrange import MAX_SYMBOLIC_DOF, LagrangeUnsupported, derive, lagrange
+from app.dynamics.lagrange import MAX_SYMBOLIC_DOF, LagrangeUnsupported, derive
 from app.dynamics.library import builtin_robot
 from app.dynamics.newton_euler import newton_euler_tau
+from app.explain.lagrange_tex import lagrange, latex
 
 RPR_TABLE = {
     "id": "test-rpr",
     "gravity": [0.0, 0.0, -9.81],
     "links": [
-        {"joint": "revolute", "a": 0.0, "alpha": -math.pi / 2, "d": 0.5, "mass": 3.0,
-         "com": [0.0, 0.1, 0.0], "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]],
-         "motor": {"Jm": 2e-4, "G": 30.0, "B": 0.0}},
-        {"joint": "prismatic", "a": 0.0, "alpha": math.pi / 2, "d": 0.2, "theta": math.pi / 2,
-         "lower": 0.0, "upper": 0.8, "mass": 2.0, "com": [0.0, 0.0, -0.25],
-         "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]]},
-        {"joint": "revolute", "a": 0.2, "alpha": 0.0, "d": 0.0, "mass": 1.0, "com": [-0.1, 0.0, 0.0],
-         "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]]},
+        {
+            "joint": "revolute",
+            "a": 0.0,
+            "alpha": -math.pi / 2,
+            "d": 0.5,
+            "mass": 3.0,
+            "com": [0.0, 0.1, 0.0],
+            "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]],
+            "motor": {"Jm": 2e-4, "G": 30.0, "B": 0.0},
+        },
+        {
+            "joint": "prismatic",
+            "a": 0.0,
+            "alpha": math.pi / 2,
+            "d": 0.2,
+            "theta": math.pi / 2,
+            "lower": 0.0,
+            "upper": 0.8,
+            "mass": 2.0,
+            "com": [0.0, 0.0, -0.25],
+            "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]],
+        },
+        {
+            "joint": "revolute",
+            "a": 0.2,
+            "alpha": 0.0,
+            "d": 0.0,
+            "mass": 1.0,
+            "com": [-0.1, 0.0, 0.0],
+            "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]],
+        },
     ],
 }
 
@@ -44,11 +68,18 @@ def spatial_3r():
     """Odd offsets (θ = 0.1, 0.2 rad, α = ±90°, 0.3 rad), COM off the axes, full inertia tensors."""
     links = []
     for i in range(3):
-        links.append({
-            "joint": "revolute", "a": 0.3 + 0.05 * i, "alpha": [math.pi / 2, -math.pi / 2, 0.3][i],
-            "d": 0.1 * (i + 1), "theta": 0.1 * i, "mass": 2.0 - 0.3 * i, "com": [-0.12, 0.02 * (i + 1), 0.03],
-            "inertia": [[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.025]],
-        })
+        links.append(
+            {
+                "joint": "revolute",
+                "a": 0.3 + 0.05 * i,
+                "alpha": [math.pi / 2, -math.pi / 2, 0.3][i],
+                "d": 0.1 * (i + 1),
+                "theta": 0.1 * i,
+                "mass": 2.0 - 0.3 * i,
+                "com": [-0.12, 0.02 * (i + 1), 0.03],
+                "inertia": [[0.02, 0.001, -0.002], [0.001, 0.03, 0.0015], [-0.002, 0.0015, 0.025]],
+            }
+        )
     return robot_from_dh({"id": "test-spatial-3r", "links": links, "gravity": [0.3, -0.4, -9.7]})
 
 
@@ -124,8 +155,10 @@ def test_link_energies_add_up(case):
     robot, model = case
     ths = [*model.theta, *model.dtheta]
     parts = sum((lk.e_kin for lk in model.links), sp.Integer(0))
-    parts += sum((sp.Rational(1, 2) * float(a) * v**2 for a, v in zip(robot.armature, model.dtheta,
-                                                                       strict=True)), sp.Integer(0))
+    parts += sum(
+        (sp.Rational(1, 2) * float(a) * v**2 for a, v in zip(robot.armature, model.dtheta, strict=True)),
+        sp.Integer(0),
+    )
     f_parts = sp.lambdify(ths, parts)
     f_pot = sp.lambdify(model.theta, sum((lk.e_pot for lk in model.links), sp.Integer(0)))
     for q, qd, qdd in states(robot, 14):
@@ -153,8 +186,14 @@ def test_lecture_2link_equals_closed_form():
     M12 = m2 * (a2**2 / 4 + a1 * a2 * c2 / 2)
     M22 = m2 * a2**2 / 4
     h = m2 * a1 * a2 * s2 / 2
-    tau1 = M11 * dd1 + M12 * dd2 - 2 * h * d1 * d2 - h * d2**2 \
-        + (m1 * a1 / 2 + m2 * a1) * g * c1 + m2 * a2 / 2 * g * c12
+    tau1 = (
+        M11 * dd1
+        + M12 * dd2
+        - 2 * h * d1 * d2
+        - h * d2**2
+        + (m1 * a1 / 2 + m2 * a1) * g * c1
+        + m2 * a2 / 2 * g * c12
+    )
     tau2 = M12 * dd1 + M22 * dd2 + h * d1**2 + m2 * a2 / 2 * g * c12
     for got, want in zip(model.tau, (tau1, tau2), strict=True):
         assert sp.simplify(sp.expand_trig(got - want)) == 0
@@ -201,8 +240,11 @@ def test_too_large_and_urdf_robots_are_refused():
 def test_cache_per_robot_and_parameters():
     robot = builtin_robot("pendulum")
     assert derive(robot) is derive(robot)
-    table = {"id": "pendulum", "gravity": [0.0, -9.81, 0.0],
-             "links": [{"a": 1.0, "mass": 2.0, "com": [-0.5, 0, 0]}]}
+    table = {
+        "id": "pendulum",
+        "gravity": [0.0, -9.81, 0.0],
+        "links": [{"a": 1.0, "mass": 2.0, "com": [-0.5, 0, 0]}],
+    }
     heavier = robot_from_dh(table)  # same id, other mass: derived anew
     assert derive(heavier) is not derive(robot)
     close(derive(heavier).evaluate([0.3], [0.0], [0.0]).tau, newton_euler_tau(heavier, [0.3], [0], [0]))
@@ -214,3 +256,25 @@ def test_three_joint_derivation_takes_a_few_seconds():
     seconds" with room for a slow CI box."""
     model = derive(spatial_3r())  # the first derivation (or the cached one of the fixture above)
     assert model.derivation_seconds < 5.0, f"{model.derivation_seconds:.2f} s"
+
+
+def test_latex_is_made_once_per_model_and_short_trig_is_optional():
+    model = derive(builtin_robot("planar-3r"))
+    first = latex(model)
+    first["M"] = "changed by the caller"
+    again = latex(model)
+    assert again["M"] != "changed by the caller"  # callers get copies of the memo
+    assert again == latex(model)
+    long = latex(model, short=False)
+    assert "c_{12}" not in long["tau"] and r"\cos{\left(\theta_{1} + \theta_{2} \right)}" in long["tau"]
+    assert set(long) == set(again) == set(model.expressions())
+
+
+def test_symbolic_table_writes_the_com_as_a_fraction_of_the_link_length():
+    """The lecture's two-link arm: ¹u_C1 = −a_1/2·¹e_x1, and the parameters carry the robot's values."""
+    model = derive(builtin_robot("lecture-2link"), symbolic=True)
+    names = {str(s): v for s, v in model.params.items()}
+    assert names == {"a1": 1.0, "a2": 1.0, "m1": 1.0, "m2": 1.0, "g": 9.81}
+    a1 = next(s for s in model.params if str(s) == "a1")
+    theta1 = model.theta[0]
+    assert sp.simplify(model.links[0].u_c[0] - a1 / 2 * sp.cos(theta1)) == 0
