@@ -7,6 +7,7 @@ import sys
 from contextlib import asynccontextmanager
 from pathlib import Path
 
+import anyio
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse
@@ -66,9 +67,13 @@ async def _send_json(send, status: int, detail: str) -> None:
     import orjson
 
     body = orjson.dumps({"detail": detail})
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/json"),
-                            (b"content-length", str(len(body)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())],
+        }
+    )
     await send({"type": "http.response.body", "body": body})
 
 
@@ -78,6 +83,13 @@ def _validation_message(exc: RequestValidationError) -> str:
         loc = ".".join(str(p) for p in err.get("loc", ()) if p != "body")
         msgs.append(f"{loc}: {err.get('msg')}" if loc else str(err.get("msg")))
     return "; ".join(msgs) or "invalid request"
+
+
+async def _reap(sessions: SessionManager) -> None:
+    """End idle sessions every ``REAP_SECONDS`` (docs/LAB_PROTOCOL.md: 10 min after the socket closed)."""
+    while True:
+        await anyio.sleep(sessions.REAP_SECONDS)
+        sessions.expire()
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -93,7 +105,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if settings.viewer:
             host.start()
         try:
-            yield
+            async with anyio.create_task_group() as tg:
+                tg.start_soon(_reap, sessions)
+                yield
+                tg.cancel_scope.cancel()
         finally:
             host.stop()
 

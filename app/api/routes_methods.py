@@ -11,23 +11,25 @@ from app.dynamics.opcounts import opcount_table
 from app.dynamics.validate import StateError
 from app.explain.lagrange_tex import lagrange
 
-from . import service
 from .json import JSON
 from .routes_robots import Registry, RobotId
 from .schemas import StateRequest
+from .state import parse_state
 
 router = APIRouter(tags=["methods"])
 
 
-@router.post("/api/robots/{robot_id}/lagrange",
-             summary="Lagrange, symbolic (DH robots with ≤ 3 joints): LaTeX and values at a state")
+@router.post(
+    "/api/robots/{robot_id}/lagrange",
+    summary="Lagrange, symbolic (DH robots with ≤ 3 joints): LaTeX and values at a state",
+)
 async def lagrange_endpoint(robot_id: RobotId, body: StateRequest, registry: Registry):
     """τ = d/dt ∂l/∂θ̇ − ∂l/∂θ with l = e_kin − e_pot, derived with sympy (cached per robot), evaluated
     at the state. Robots with more than 3 joints or from URDF are refused with 422."""
     robot = registry.get(robot_id)
     if body.gravity is not None or body.friction is not None or body.tool_load is not None:
         raise StateError("/lagrange takes q, qd, qdd only (the robot's own gravity, no friction or load)")
-    state = service.parse_state(robot, body.q, body.qd, body.qdd)
+    state = parse_state(robot, body.q, body.qd, body.qdd)
     out = await to_thread.run_sync(lambda: lagrange(robot, state.q, state.qd, state.qdd))
     return JSON(out)
 

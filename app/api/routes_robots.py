@@ -20,6 +20,7 @@ from .schemas import (
     RobotSummary,
     StateRequest,
 )
+from .state import State, parse_state
 
 router = APIRouter(prefix="/api/robots", tags=["robots"])
 
@@ -33,9 +34,14 @@ def get_registry(request: Request) -> RobotRegistry:
 Registry = Annotated[RobotRegistry, Depends(get_registry)]
 
 
-def _state(robot, body: StateRequest) -> service.State:
-    return service.parse_state(
-        robot, body.q, body.qd, body.qdd, gravity=body.gravity, friction=body.friction,
+def _state(robot, body: StateRequest) -> State:
+    return parse_state(
+        robot,
+        body.q,
+        body.qd,
+        body.qdd,
+        gravity=body.gravity,
+        friction=body.friction,
         tool_load=body.tool_load.model_dump() if body.tool_load else None,
     )
 
@@ -50,44 +56,69 @@ def get_robot(robot_id: RobotId, registry: Registry):
     return JSON(robot_detail(registry.get(robot_id)))
 
 
-@router.post("", status_code=201, response_model=RobotDetail,
-             summary="Add a robot from URDF text or a DH table")
+@router.post(
+    "", status_code=201, response_model=RobotDetail, summary="Add a robot from URDF text or a DH table"
+)
 def add_robot(body: RobotCreate, registry: Registry):
     robot = registry.add(urdf=body.urdf, dh=body.dh)
     return JSON(robot_detail(robot), status_code=201)
 
 
-@router.post("/{robot_id}/dynamics", response_model=DynamicsResponse,
-             summary="τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇ (+ tool load) split into its parts, and M(q)")
+@router.post(
+    "/{robot_id}/dynamics",
+    response_model=DynamicsResponse,
+    summary="τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇ (+ tool load) split into its parts, and M(q)",
+)
 def dynamics(robot_id: RobotId, body: StateRequest, registry: Registry):
     robot = registry.get(robot_id)
     return JSON(service.dynamics(robot, _state(robot, body)))
 
 
-@router.post("/{robot_id}/rnea", response_model=RneaResponse,
-             summary="The lecture's Newton–Euler: τ and every step of both passes")
-def rnea(robot_id: RobotId, body: StateRequest, registry: Registry,
-         detail: Annotated[Literal["steps", "equations"], Query()] = "steps"):
+@router.post(
+    "/{robot_id}/rnea",
+    response_model=RneaResponse,
+    summary="The lecture's Newton–Euler: τ and every step of both passes",
+)
+def rnea(
+    robot_id: RobotId,
+    body: StateRequest,
+    registry: Registry,
+    detail: Annotated[Literal["steps", "equations"], Query()] = "steps",
+):
     """``detail=equations`` adds every equation (LaTeX, numbers, inputs), the summary against
     pinocchio and, for lecture-2link, the slide's symbolic results."""
     robot = registry.get(robot_id)
     return JSON(service.rnea(robot, _state(robot, body), equations=detail == "equations"))
 
 
-@router.post("/{robot_id}/rnea/export", summary="The Newton–Euler trace as CSV, JSON or a LaTeX table",
-             response_class=PlainTextResponse)
-def rnea_export(robot_id: RobotId, body: StateRequest, registry: Registry,
-                format: Annotated[Literal["csv", "json", "latex"], Query()] = "csv"):
+@router.post(
+    "/{robot_id}/rnea/export",
+    summary="The Newton–Euler trace as CSV, JSON or a LaTeX table",
+    response_class=PlainTextResponse,
+)
+def rnea_export(
+    robot_id: RobotId,
+    body: StateRequest,
+    registry: Registry,
+    format: Annotated[Literal["csv", "json", "latex"], Query()] = "csv",
+):
     robot = registry.get(robot_id)
     text, media = service.rnea_export(robot, _state(robot, body), format)
     ext = {"csv": "csv", "json": "json", "latex": "tex"}[format]
-    return PlainTextResponse(text, media_type=media, headers={
-        "content-disposition": f'attachment; filename="{robot.id}-newton-euler.{ext}"'})
+    return PlainTextResponse(
+        text,
+        media_type=media,
+        headers={"content-disposition": f'attachment; filename="{robot.id}-newton-euler.{ext}"'},
+    )
 
 
-@router.post("/{robot_id}/forward-dynamics", response_model=ForwardResponse,
-             summary="The direct problem: q̈ from q, q̇ and τ")
+@router.post(
+    "/{robot_id}/forward-dynamics",
+    response_model=ForwardResponse,
+    summary="The direct problem: q̈ from q, q̇ and τ",
+)
 def forward_dynamics(robot_id: RobotId, body: ForwardRequest, registry: Registry):
     robot = registry.get(robot_id)
-    return JSON(service.forward(robot, body.q, body.qd, body.tau, gravity=body.gravity,
-                                friction=body.friction))
+    return JSON(
+        service.forward(robot, body.q, body.qd, body.tau, gravity=body.gravity, friction=body.friction)
+    )

@@ -9,7 +9,10 @@ import orjson
 from anyio import to_thread
 from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
 
+from app.dynamics import limits
+
 from .json import JSON, dumps
+from .modes import MODES
 from .registry import robot_detail
 from .schemas import SessionCreate, SessionInfo
 from .viewer_host import origin_allowed
@@ -17,12 +20,15 @@ from .viewer_host import origin_allowed
 router = APIRouter(prefix="/api/sessions", tags=["sessions"])
 
 MAX_MESSAGE_BYTES = 64_000
-KINDS = ("state", "stepper", "sim")
+#: the message types the lab websocket takes: one per mode of the registry
+KINDS = tuple(MODES)
 #: at most ~30 updates of a session's 3D view per second; the numbers are answered at once regardless
 DRAW_INTERVAL = 1 / 30
 #: one thread draws for all sessions: viser calls are Python work under the GIL, and one drawing
 #: thread competing with the event loop keeps the numbers fast; more threads only thrash the GIL
 DRAW_LIMITER = anyio.CapacityLimiter(1)
+#: the modes' clock: a playing simulation sends ~30 frames per second
+TICK_INTERVAL = 1 / 30
 
 
 @router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
@@ -33,8 +39,13 @@ def create_session(body: SessionCreate, request: Request):
     except OverflowError as exc:
         raise HTTPException(429, str(exc)) from None
     return JSON(
-        {"session": s.sid, "robot": robot_detail(robot), "viewer": f"/viser/s/{s.sid}/",
-         "ws": f"/api/sessions/{s.sid}/ws"},
+        {
+            "session": s.sid,
+            "robot": robot_detail(robot),
+            "viewer": f"/viser/s/{s.sid}/",
+            "ws": f"/api/sessions/{s.sid}/ws",
+            "limits": limits.as_dict(),
+        },
         status_code=201,
     )
 
@@ -55,6 +66,9 @@ def scene(sid: str, request: Request):
 
 @router.websocket("/{sid}/ws")
 async def lab_socket(ws: WebSocket, sid: str):
+    """One tab's lab socket: a reader queues messages per type (newest wins, or all in order for an
+    ``ordered`` mode), a worker answers them through the mode registry, a clock task lets the modes
+    push frames, and a drawer brings the 3D view up to date at most every DRAW_INTERVAL s."""
     app = ws.app
     session = app.state.sessions.get(sid)
     if session is None:
@@ -78,14 +92,18 @@ async def lab_socket(ws: WebSocket, sid: str):
                         raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
                     msg = orjson.loads(text)
                     if not isinstance(msg, dict) or msg.get("type") not in KINDS:
-                        raise ValueError("expected a JSON object with type 'state', 'stepper' or 'sim'")
+                        names = ", ".join(f"'{k}'" for k in KINDS)
+                        raise ValueError(f"expected a JSON object with type one of {names}")
                 except (orjson.JSONDecodeError, ValueError) as exc:
-                    detail = (f"the message is not valid JSON ({exc})" if isinstance(
-                        exc, orjson.JSONDecodeError) else str(exc))
+                    detail = (
+                        f"the message is not valid JSON ({exc})"
+                        if isinstance(exc, orjson.JSONDecodeError)
+                        else str(exc)
+                    )
                     await ws.send_text(dumps({"type": "error", "seq": None, "detail": detail}).decode())
                     continue
-                if msg["type"] == "sim":  # commands are kept in order, none dropped
-                    latest.setdefault("sim", []).append(msg)
+                if MODES[msg["type"]].ordered:  # commands are kept in order, none dropped
+                    latest.setdefault(msg["type"], []).append(msg)
                 else:  # newest state wins: an unprocessed older one is overwritten
                     latest[msg["type"]] = msg
                 wake.set()
@@ -97,7 +115,7 @@ async def lab_socket(ws: WebSocket, sid: str):
     async def send(reply: dict) -> None:
         await ws.send_text(dumps(reply).decode())
 
-    draws: dict = {}  # what the 3D view still has to show: {"state": True, "stepper": True}
+    draws: dict = {}  # the modes whose view is still to be drawn: {"state": True, "stepper": True}
     draw_wake = anyio.Event()
 
     def request_draw(kind: str) -> None:
@@ -113,57 +131,52 @@ async def lab_socket(ws: WebSocket, sid: str):
             await draw_wake.wait()
             draw_wake = anyio.Event()
             t0 = time.perf_counter()
-            if draws.pop("state", False):
-                await to_thread.run_sync(session.render, limiter=DRAW_LIMITER)
-            if draws.pop("stepper", False):
-                await to_thread.run_sync(session.render_stepper, limiter=DRAW_LIMITER)
+            for kind, mode in session.modes.items():
+                if draws.pop(kind, False):
+                    await to_thread.run_sync(mode.draw, limiter=DRAW_LIMITER)
             await anyio.sleep(max(0.0, DRAW_INTERVAL - (time.perf_counter() - t0)))
 
-    async def simulator():
-        """While a simulation plays: advance it with the wall clock, ~30 frames per second."""
+    async def clock():
+        """The modes' wall clock, ~30 ticks per second (a playing simulation pushes its frames)."""
         last = time.perf_counter()
         while True:
-            await anyio.sleep(1 / 30)
+            await anyio.sleep(TICK_INTERVAL)
             now = time.perf_counter()
-            frame = session.advance_sim(now - last)
+            pushed = session.tick(now - last)
             last = now
-            if frame is None:
-                continue
-            try:
-                await send(frame)
-            except (WebSocketDisconnect, RuntimeError):
-                return
-            request_draw("state")
+            for frame in pushed:
+                try:
+                    await send(frame)
+                except (WebSocketDisconnect, RuntimeError):
+                    return
+            if pushed:
+                request_draw("sim")
 
     async def worker():
         nonlocal wake
         while True:
             await wake.wait()
             wake = anyio.Event()
-            for kind in KINDS:
-                msg = latest.pop(kind, None)
-                if msg is None:
-                    continue
-                if kind == "sim":
-                    for command in msg:
-                        await send(session.handle_sim(command))
-                    request_draw("state")
+            for kind, mode in session.modes.items():
+                pending = latest.pop(kind, None)
+                if pending is None:
                     continue
                 # the dynamics take ~20 µs: computed right here, answered at once
-                handle = session.handle_state if kind == "state" else session.handle_stepper
-                reply = handle(msg)
-                try:
-                    await send(reply)
-                except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
-                    return
-                if reply["type"] != "error":
-                    request_draw(kind)
+                for msg in pending if mode.ordered else [pending]:
+                    reply = session.handle(kind, msg)
+                    try:
+                        await send(reply)
+                    except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
+                        return
+                    if reply["type"] != "error" or mode.ordered:  # a stopped simulation is drawn too
+                        request_draw(kind)
 
     try:
         async with anyio.create_task_group() as tg:
             tg.start_soon(reader, tg)
             tg.start_soon(worker)
-            tg.start_soon(simulator)
+            tg.start_soon(clock)
             tg.start_soon(drawer)
     finally:
         session.connections -= 1
+        session.touched = time.monotonic()  # idle from now: ended SessionManager.idle_seconds later

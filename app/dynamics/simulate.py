@@ -14,12 +14,14 @@ Two implementations that must agree:
   (:func:`.decomposition.decompose_teaching`) and one linear solve.
 
 :class:`Simulation` keeps one robot's state (t, θ, θ̇) so a lab session can step it live, with a
-fixed step ``dt`` (s) and either the semi-implicit (symplectic) Euler method or classical RK4, and
+fixed step ``dt`` (s, within :data:`.limits.DT_MIN` … :data:`.limits.DT_MAX`) and either the
+semi-implicit (symplectic) Euler method or classical RK4, and
 a torque source (:class:`ZeroTorque`, :class:`ConstantTorque`, :class:`GravityCompensation`,
 :class:`PDGravityCompensation`, :class:`ComputedTorque`). It books the energies: kinetic
 ½θ̇ᵀM(θ)θ̇, potential −Σ m_i gᵀ c_i (pinocchio's ``computePotentialEnergy``; the teaching twin sums
 over the lecture frames), the energy lost to friction ∫θ̇ᵀRθ̇ dt and the work done by the drives
-∫τᵀθ̇ dt, so that e_kin + e_pot + lost − work stays constant.
+∫τᵀθ̇ dt, so that e_kin + e_pot + lost − work stays constant. :meth:`Simulation.update` changes dt,
+method, torque source, gravity or friction of a run in place: the clock and the booked energies go on.
 
 Units: θ in rad (revolute) or m (prismatic), θ̇ in rad/s or m/s, τ in N·m or N, energies in J,
 time in s; gravity is the gravitational acceleration in the root frame (m/s²), friction the
@@ -36,6 +38,7 @@ from typing import Literal, Protocol
 import numpy as np
 import pinocchio as pin
 
+from . import limits
 from .chain import Robot, frame_poses
 from .decomposition import Workspace, decompose_teaching, mass_matrix, workspace
 from .validate import StateError
@@ -43,12 +46,22 @@ from .validate import StateError
 Method = Literal["rk4", "semi-implicit-euler"]
 Dynamics = Literal["pinocchio", "teaching"]
 METHODS: tuple[str, ...] = ("rk4", "semi-implicit-euler")
-#: Largest step the integrator accepts (s); a teaching robot needs ≤ 10 ms to stay accurate.
-MAX_DT = 0.05
 
 
 class SimulationError(StateError):
     """The simulation cannot go on (bad settings, or the state stopped being finite)."""
+
+
+#: :meth:`Simulation.update`: leave this setting as it is
+KEEP = object()
+
+
+def _check_dt(value) -> float:
+    """The fixed step in s, within [limits.DT_MIN, limits.DT_MAX] (the one set of limits)."""
+    try:
+        return limits.check_range("dt", value, limits.DT_MIN, limits.DT_MAX, "s")
+    except StateError as exc:
+        raise SimulationError(str(exc)) from None
 
 
 def _friction(robot: Robot, friction) -> np.ndarray:
@@ -63,19 +76,19 @@ def forward_dynamics(
     gravity: np.ndarray | None = None,
     friction: np.ndarray | None = None,
     *,
-    ws: Workspace | None = None,
+    work: Workspace | None = None,
 ) -> np.ndarray:
     """θ̈ (rad/s² or m/s²) from θ, θ̇, τ by pinocchio's ABA: θ̈ = M⁻¹(τ − Rθ̇ − n − g), eq. (8.1).
 
     ``gravity`` in the root frame (m/s², default the robot's own), ``friction`` the diagonal of R
-    (default the robot's own); armature (if any) is part of M.
+    (default the robot's own); armature (if any) is part of M. ``work``: a pinocchio workspace to reuse.
     """
-    ws = ws or workspace(robot)
-    ws.set_gravity(gravity)
+    work = work or workspace(robot)
+    work.set_gravity(gravity)
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     u = np.asarray(tau, dtype=float) - _friction(robot, friction) * qd
-    return pin.aba(ws.model, ws.data, q, qd, u).copy()
+    return pin.aba(work.model, work.data, q, qd, u).copy()
 
 
 def forward_dynamics_teaching(
@@ -124,8 +137,8 @@ class Plant:
             raise SimulationError(f"gravity must be 3 finite numbers (m/s²), got {gravity!r}")
         if self.friction.shape != (robot.dof,) or np.any(self.friction < 0):
             raise SimulationError(f"friction must be {robot.dof} numbers ≥ 0, got {friction!r}")
-        self.ws = Workspace(robot)
-        self.ws.set_gravity(self.gravity)
+        self.work = Workspace(robot)
+        self.work.set_gravity(self.gravity)
 
     @property
     def dof(self) -> int:
@@ -134,18 +147,18 @@ class Plant:
     def qdd(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
         if self.dynamics == "teaching":
             return forward_dynamics_teaching(self.robot, q, qd, tau, self.gravity, self.friction)
-        return forward_dynamics(self.robot, q, qd, tau, self.gravity, self.friction, ws=self.ws)
+        return forward_dynamics(self.robot, q, qd, tau, self.gravity, self.friction, work=self.work)
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        return mass_matrix(self.robot, q, self.ws)
+        return mass_matrix(self.robot, q, self.work)
 
     def gravity_torque(self, q: np.ndarray) -> np.ndarray:
         """g(θ) (N·m or N)."""
-        return pin.computeGeneralizedGravity(self.ws.model, self.ws.data, q).copy()
+        return pin.computeGeneralizedGravity(self.work.model, self.work.data, q).copy()
 
     def bias(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """n(θ, θ̇) + g(θ) (N·m or N)."""
-        return pin.nonLinearEffects(self.ws.model, self.ws.data, q, qd).copy()
+        return pin.nonLinearEffects(self.work.model, self.work.data, q, qd).copy()
 
     def friction_torque(self, qd: np.ndarray) -> np.ndarray:
         return self.friction * qd
@@ -158,7 +171,7 @@ class Plant:
         """−Σ m_i gᵀ c_i (J)."""
         if self.dynamics == "teaching":
             return potential_energy_teaching(self.robot, q, self.gravity)
-        return float(pin.computePotentialEnergy(self.ws.model, self.ws.data, q))
+        return float(pin.computePotentialEnergy(self.work.model, self.work.data, q))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -261,13 +274,17 @@ def torque_source(kind: str, dof: int, **params) -> TorqueSource:
     if kind == "gravity":
         return GravityCompensation()
     if kind == "pd":
-        return PDGravityCompensation(_target("q_target", params.get("q_target"), dof),
-                                     _gain("kp", params.get("kp", 50.0), dof),
-                                     _gain("kd", params.get("kd", 10.0), dof))
+        return PDGravityCompensation(
+            _target("q_target", params.get("q_target"), dof),
+            _gain("kp", params.get("kp", 50.0), dof),
+            _gain("kd", params.get("kd", 10.0), dof),
+        )
     if kind == "computed-torque":
-        return ComputedTorque(_target("q_target", params.get("q_target"), dof),
-                              _gain("kp", params.get("kp", 25.0), dof),
-                              _gain("kd", params.get("kd", 10.0), dof))
+        return ComputedTorque(
+            _target("q_target", params.get("q_target"), dof),
+            _gain("kp", params.get("kp", 25.0), dof),
+            _gain("kd", params.get("kd", 10.0), dof),
+        )
     raise SimulationError(f"unknown torque source {kind!r}; expected one of {', '.join(TORQUE_SOURCES)}")
 
 
@@ -362,10 +379,9 @@ class Simulation:
 
     @dt.setter
     def dt(self, value: float) -> None:
-        v = float(value)
-        if not (0.0 < v <= MAX_DT):
-            raise SimulationError(f"dt must be in (0, {MAX_DT}] s, got {value!r}")
-        self._dt = v
+        v = _check_dt(value)
+        with self._lock:
+            self._dt = v
 
     @property
     def method(self) -> str:
@@ -385,7 +401,48 @@ class Simulation:
     def torque(self, source: TorqueSource) -> None:
         if not callable(source):
             raise SimulationError("a torque source must be callable as source(t, q, qd, plant)")
-        self._torque = source
+        with self._lock:
+            self._torque = source
+
+    def update(
+        self,
+        *,
+        dt: float | None = None,
+        method: str | None = None,
+        torque: TorqueSource | None = None,
+        gravity=KEEP,
+        friction=KEEP,
+    ) -> SimState:
+        """Change settings of this run in place: the clock t, θ, θ̇ and the booked energies
+        (friction_loss, work_in) go on from where they are. ``gravity`` (root frame, m/s²) and
+        ``friction`` (diagonal of R): new values, None = the robot's own, :data:`KEEP` = unchanged.
+        Everything is checked before anything changes; returns the state with the new θ̈ and τ.
+
+        The balance e_kin + e_pot + friction_loss − work_in stays constant across a change of dt,
+        method, torque source or friction; a change of gravity changes e_pot (a new reference)."""
+        new_dt = None if dt is None else _check_dt(dt)
+        if method is not None and method not in METHODS:
+            raise SimulationError(f"method must be one of {METHODS}, got {method!r}")
+        if torque is not None and not callable(torque):
+            raise SimulationError("a torque source must be callable as source(t, q, qd, plant)")
+        with self._lock:
+            plant = self.plant
+            if gravity is not KEEP or friction is not KEEP:
+                plant = Plant(
+                    self.robot,
+                    gravity=plant.gravity if gravity is KEEP else gravity,
+                    friction=plant.friction if friction is KEEP else friction,
+                    dynamics=plant.dynamics,
+                )
+            self.plant = plant
+            if new_dt is not None:
+                self._dt = new_dt
+            if method is not None:
+                self._method = method
+            if torque is not None:
+                self._torque = torque
+            self._refresh()
+            return self._state
 
     # -- state --------------------------------------------------------------------------------
     def reset(self, q0: Sequence[float] | None = None, qd0: Sequence[float] | None = None) -> SimState:
@@ -407,8 +464,7 @@ class Simulation:
     def _refresh(self) -> None:
         tau = np.asarray(self._torque(self._t, self._q, self._qd, self.plant), dtype=float)
         qdd = self.plant.qdd(self._q, self._qd, tau)
-        self._state = SimState(self._t, self._q.copy(), self._qd.copy(), qdd, tau,
-                               self._loss, self._work)
+        self._state = SimState(self._t, self._q.copy(), self._qd.copy(), qdd, tau, self._loss, self._work)
 
     def energies(self) -> Energies:
         with self._lock:
@@ -437,9 +493,13 @@ class Simulation:
         w = h / 6.0
         q_new = q + w * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
         qd_new = qd + w * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-        self._commit(t + h, q_new, qd_new,
-                     self._loss + w * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]),
-                     self._work + w * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]))
+        self._commit(
+            t + h,
+            q_new,
+            qd_new,
+            self._loss + w * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2]),
+            self._work + w * (k1[3] + 2 * k2[3] + 2 * k3[3] + k4[3]),
+        )
 
     def _step_euler(self, h: float) -> None:
         """Semi-implicit Euler: θ̇ₖ₊₁ = θ̇ₖ + h θ̈(θₖ, θ̇ₖ), θₖ₊₁ = θₖ + h θ̇ₖ₊₁ (symplectic)."""
@@ -447,15 +507,17 @@ class Simulation:
         qd_new = self._qd + h * qdd
         q_new = self._q + h * qd_new
         R = self.plant.friction
-        self._commit(self._t + h, q_new, qd_new,
-                     self._loss + h * float(qd_new @ (R * qd_new)),
-                     self._work + h * float(tau @ qd_new))
+        self._commit(
+            self._t + h,
+            q_new,
+            qd_new,
+            self._loss + h * float(qd_new @ (R * qd_new)),
+            self._work + h * float(tau @ qd_new),
+        )
 
     def _commit(self, t, q, qd, loss, work) -> None:
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
-            raise SimulationError(
-                f"the state stopped being finite at t = {t:.6g} s; lower dt or the torques"
-            )
+            raise SimulationError(f"the state stopped being finite at t = {t:.6g} s; lower dt or the torques")
         self._t, self._q, self._qd, self._loss, self._work = t, q, qd, loss, work
 
     def step(self, steps: int = 1) -> SimState:
@@ -493,20 +555,49 @@ class Simulation:
                     work.append(e.work_in)
                 if k < total:
                     self.step(1)
-        return Trajectory(np.array(ts), np.array(qs), np.array(qds), np.array(taus),
-                          np.array(ek), np.array(ep), np.array(loss), np.array(work))
+        return Trajectory(
+            np.array(ts),
+            np.array(qs),
+            np.array(qds),
+            np.array(taus),
+            np.array(ek),
+            np.array(ep),
+            np.array(loss),
+            np.array(work),
+        )
 
 
-def simulate(robot: Robot, q0, qd0, duration: float, *, dt: float = 1e-3, method: Method = "rk4",
-             torque: TorqueSource | None = None, gravity=None, friction=None,
-             dynamics: Dynamics = "pinocchio", every: int = 1) -> Trajectory:
+def simulate(
+    robot: Robot,
+    q0,
+    qd0,
+    duration: float,
+    *,
+    dt: float = 1e-3,
+    method: Method = "rk4",
+    torque: TorqueSource | None = None,
+    gravity=None,
+    friction=None,
+    dynamics: Dynamics = "pinocchio",
+    every: int = 1,
+) -> Trajectory:
     """Convenience: a fresh :class:`Simulation` run for ``duration`` s."""
-    sim = Simulation(robot, q0, qd0, dt=dt, method=method, torque=torque, gravity=gravity,
-                     friction=friction, dynamics=dynamics)
+    sim = Simulation(
+        robot,
+        q0,
+        qd0,
+        dt=dt,
+        method=method,
+        torque=torque,
+        gravity=gravity,
+        friction=friction,
+        dynamics=dynamics,
+    )
     return sim.run(duration, every=every)
 
 
 __all__ = [
+    "KEEP",
     "METHODS",
     "TORQUE_SOURCES",
     "ComputedTorque",
