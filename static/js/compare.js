@@ -2,18 +2,19 @@
 //
 // GET /api/opcounts?n_max=12 → per n the multiplications and additions counted on real runs of the
 // app's own Newton–Euler and 4×4-matrix (Uicker–Kahn) Lagrange, the lecture's formulas and measured
-// run times. Shown as a table, a log-scale plot (inline SVG) and the ratio at n = 6 (the slide:
-// "Newton–Euler ist 100× effizienter").
+// run times. Shown as a table, a log-scale plot (uPlot via shared/plot.js) and the ratio at n = 6 (the
+// slide: "Newton–Euler ist 100× effizienter"). The lecture's numbers are the API's (field `lecture`):
+// the formulas live in app/dynamics/opcounts.py only.
 //
 // Test hooks: #cmp-table tbody tr[data-n]; [data-ratio="lecture-mul|lecture-add|app-mul|time"]
-// (data-value) in #cmp-ratio; plot paths [data-series].
+// (data-value) in #cmp-ratio; the plot's legend items #cmp-plot [data-series] (see shared/plot.js).
 
 import { initI18n, t, bindLangButtons, apply as applyI18n } from "./i18n.js";
 import { registerStrings } from "./modes/shared/strings.js";
 import { api } from "./api.js";
 import { tex } from "./math.js";
 import { el, int, sig } from "./modes/shared/dom.js";
-import { drawLogPlot } from "./modes/shared/plot.js";
+import { LogPlot } from "./modes/shared/plot.js";
 
 const STRINGS = {
   en: {
@@ -130,14 +131,7 @@ const $ = (s) => document.querySelector(s);
 const COLOURS = { ne: "#0f5e63", la: "#c05600" };
 let rows = null;
 let op = "mul";
-
-function lectureNE(n, kind) {
-  return kind === "mul" ? 126 * n - 99 : 106 * n - 92;
-}
-
-function lectureLagrange(n, kind) {
-  return kind === "mul" ? 32 * n ** 4 + 86 * n ** 3 + 171 * n ** 2 + 53 * n - 128 : 25 * n ** 4 + 66 * n ** 3 + 129 * n ** 2 + 42 * n - 96;
-}
+let plot = null;
 
 const ratio = (a, b) => (b > 0 ? a / b : NaN);
 const times = (r) => (r >= 10 ? Math.round(r).toString() : r.toFixed(1));
@@ -180,12 +174,9 @@ function renderRatio() {
 }
 
 function series() {
-  const ns = rows.map((r) => r.n);
-  const fine = [];
-  for (let x = ns[0]; x <= ns[ns.length - 1] + 1e-9; x += 0.25) fine.push(x);
   return [
-    { key: "la_lecture", label: t("cmp.series.la_lecture"), color: COLOURS.la, dash: "7 5", width: 1.8, points: fine.map((x) => [x, lectureLagrange(x, op)]) },
-    { key: "ne_lecture", label: t("cmp.series.ne_lecture"), color: COLOURS.ne, dash: "7 5", width: 1.8, points: fine.map((x) => [x, lectureNE(x, op)]) },
+    { key: "la_lecture", label: t("cmp.series.la_lecture"), color: COLOURS.la, dash: "7 5", width: 1.8, points: rows.map((r) => [r.n, r.lecture.lagrange[op]]) },
+    { key: "ne_lecture", label: t("cmp.series.ne_lecture"), color: COLOURS.ne, dash: "7 5", width: 1.8, points: rows.map((r) => [r.n, r.lecture.newton_euler[op]]) },
     { key: "la", label: t("cmp.series.la"), color: COLOURS.la, width: 2.6, markers: true, points: rows.map((r) => [r.n, r.lagrange[op]]) },
     { key: "ne", label: t("cmp.series.ne"), color: COLOURS.ne, width: 2.6, markers: true, points: rows.map((r) => [r.n, r.newton_euler[op]]) },
   ];
@@ -193,19 +184,8 @@ function series() {
 
 function renderPlot() {
   if (!rows) return;
-  const s = series();
-  drawLogPlot($("#cmp-plot"), {
-    series: s,
-    xMin: rows[0].n,
-    xMax: rows[rows.length - 1].n,
-    xLabel: t("cmp.plot.x"),
-    yLabel: t(op === "mul" ? "cmp.plot.y_mul" : "cmp.plot.y_add"),
-  });
-  $("#cmp-legend").replaceChildren(
-    ...s.map((x) =>
-      el("span", { class: "tplot-item", style: `--c:${x.color}`, dataset: { series: x.key } },
-        el("span", { class: `tplot-swatch${x.dash ? " dashed" : ""}` }), el("span", { class: "tplot-label", text: x.label }))),
-  );
+  plot ||= new LogPlot($("#cmp-plot"), { title: t("cmp.plot.title") });
+  plot.set({ series: series(), xLabel: t("cmp.plot.x"), yLabel: t(op === "mul" ? "cmp.plot.y_mul" : "cmp.plot.y_add") });
   for (const b of document.querySelectorAll("#cmp-op-switch [data-op]")) b.setAttribute("aria-pressed", String(b.dataset.op === op));
 }
 
@@ -278,7 +258,6 @@ async function main() {
       renderPlot();
     });
   }
-  if (window.ResizeObserver) new ResizeObserver(() => renderPlot()).observe($("#cmp-plot"));
   renderStatic();
   try {
     rows = await api("/api/opcounts?n_max=12");

@@ -44,7 +44,54 @@ def q_sliders(page, n: int) -> list[float]:
     return [float(slider(page, "q", i).input_value()) for i in range(n)]
 
 
+def series_attr(page, plot: str, key: str, attr: str) -> float:
+    """A number of one series' legend item (shared/plot.js: data-count, data-last, data-min, …)."""
+    return float(page.locator(f'[data-plot="{plot}"] .tplot-item[data-series="{key}"]').get_attribute(attr))
+
+
+def chart_points(page, plot: str) -> int:
+    return int(page.locator(f'[data-plot="{plot}"] .tplot-chart').get_attribute("data-points"))
+
+
+def sim_actions(page) -> list[dict]:
+    """Record the sim messages the page sends on its websocket (read the list later)."""
+    sent: list[dict] = []
+
+    def on_ws(ws):
+        def on_frame(payload):
+            try:
+                msg = json.loads(payload)
+            except (TypeError, ValueError):
+                return
+            if isinstance(msg, dict) and msg.get("type") == "sim":
+                sent.append(msg)
+
+        ws.on("framesent", on_frame)
+
+    page.on("websocket", on_ws)
+    return sent
+
+
+def canvas_has_colour(page, plot: str, colour: str) -> bool:
+    """uPlot drew: some pixels of the plot's canvas have the series colour (#rrggbb)."""
+    return page.eval_on_selector(
+        f'[data-plot="{plot}"] canvas',
+        """(c, hex) => {
+          const [r, g, b] = [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16));
+          const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+          let hits = 0;
+          for (let k = 0; k < d.length; k += 4) {
+            const dist = Math.abs(d[k] - r) + Math.abs(d[k + 1] - g) + Math.abs(d[k + 2] - b);
+            if (dist < 40 && d[k + 3] > 200) hits++;
+          }
+          return hits > 30;
+        }""",
+        colour,
+    )
+
+
 def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
+    sent = sim_actions(page)
     open_lab(page, "/lab/pendulum?mode=sim&q=0&qd=0&fr=0")
     sim_ready(page)
     assert page.locator('[data-sim-setting="source"]').input_value() == "zero"
@@ -55,40 +102,38 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
     wait_sim_time(page, 1.6)
     assert page.locator('[data-sim="status"]').get_attribute("data-status") == "playing"
 
-    # the three plots show data: ~30 frames per second for 0.8 s of wall time
+    # the three plots show data (~30 frames a second; fewer when the machine is busy)
     for plot in ("q", "tau", "energy"):
-        svg = page.locator(f'[data-plot="{plot}"] svg')
-        assert int(svg.get_attribute("data-points")) >= 15, plot
+        page.wait_for_function(
+            "p => Number(document.querySelector(`[data-plot='${p}'] .tplot-chart`).dataset.points) >= 15",
+            arg=plot,
+            polling=50,
+            timeout=10_000,
+        )
     page.wait_for_function(
-        '() => Number(document.querySelector(\'[data-plot="energy"] path[data-series="total"]\')'
+        '() => Number(document.querySelector(\'[data-plot="energy"] [data-series="total"]\')'
         "?.dataset.count) >= 15",
         polling=50,
         timeout=5_000,
     )
     for key in ("kinetic", "potential", "total", "friction_loss", "work_in"):
-        assert (
-            int(page.locator(f'[data-plot="energy"] path[data-series="{key}"]').get_attribute("data-count"))
-            >= 15
-        )
+        assert series_attr(page, "energy", key, "data-count") >= 15, key
     for key in ("applied", "inertial", "coriolis", "gravity", "friction"):
-        assert (
-            int(page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("data-count"))
-            >= 15
-        )
-    # the part colours of static/parts.json
-    parts = json.loads(page.evaluate("fetch('/static/parts.json').then(r => r.text())"))
+        assert series_attr(page, "tau", key, "data-count") >= 15, key
+    # the part colours of static/notation.json, on the legend and on uPlot's canvas
+    notation = json.loads(page.evaluate("fetch('/static/notation.json').then(r => r.text())"))
+    colours = {p["key"]: p["colour"] for p in notation["parts"]}
     for key in ("inertial", "coriolis", "gravity", "friction"):
-        colour = page.locator(f'[data-plot="tau"] path[data-series="{key}"]').get_attribute("stroke")
-        assert colour == parts["colors"][key], key
+        item = page.locator(f'[data-plot="tau"] .tplot-item[data-series="{key}"]')
+        assert item.get_attribute("data-color") == colours[key], key
+    assert canvas_has_colour(page, "tau", colours["gravity"]), "uPlot drew the gravity part"
+    assert canvas_has_colour(page, "q", "#0f5e63"), "uPlot drew q₁(t)"
 
-    # the pendulum swings (from the horizontal down through −90° towards −180° and back): the curve of
-    # q spans most of the plot's height, and the slider shows the simulation's newest value
-    ys = page.eval_on_selector(
-        '[data-plot="q"] path[data-series="q0"]',
-        "p => p.getAttribute('d').split(/[ML]/).filter(Boolean).map(s => Number(s.split(',')[1]))",
-    )
-    assert max(ys) - min(ys) > 60, "q(t) swings"
-    last_q = float(page.locator('[data-plot="q"] path[data-series="q0"]').get_attribute("data-last"))
+    # the pendulum swings (from the horizontal down through −90° towards −180° and back): q spans
+    # most of a half turn, and the slider shows the simulation's newest value
+    span = series_attr(page, "q", "q0", "data-max") - series_attr(page, "q", "q0", "data-min")
+    assert span > 90, f"q(t) swings ({span}°)"
+    last_q = series_attr(page, "q", "q0", "data-last")
     assert -181 < last_q < 1, "degrees, between the two horizontals"
 
     # τ = 0, no friction: the total stays flat and the page says so
@@ -101,14 +146,21 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
     assert "must stay constant" in page.locator(".drift-note").inner_text()
     shot(page, "pendulum")
 
-    # semi-implicit Euler at 5 ms: the drift becomes visible (but stays bounded)
+    # semi-implicit Euler at 5 ms, in the middle of the run: the settings change in place ("update":
+    # no new run, the server's clock carries on) and the drift becomes visible (but stays bounded)
+    n_sent = len(sent)
+    points = chart_points(page, "q")
+    t0 = sim_time(page)
     page.click('[data-method="semi-implicit-euler"]')
     page.select_option('[data-sim-setting="dt"]', "0.005")
-    t0 = sim_time(page)
     wait_sim_time(page, t0 + 1.0)
+    new = sent[n_sent:]
+    assert [m["action"] for m in new] == ["update", "update"], new
+    assert new[0].get("method") == "semi-implicit-euler" and "q" not in new[0]
+    assert new[1].get("dt") == 0.005
+    assert chart_points(page, "q") > points, "the plots carried on (time never went back)"
     value_euler = float(drift.get_attribute("data-value"))
     assert value_euler > value and value_euler < 0.2
-    assert sim_time(page) > t0, "the run carried on through the new settings (time offset)"
 
     # paused, the slider shows the simulation's last state (the legend's value of q₁, in degrees)
     page.click('[data-sim-action="pause"]')
@@ -128,14 +180,12 @@ def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
     assert page.locator('[data-sim-setting="friction_on"]').is_checked()
     page.click('[data-sim-action="play"]')
     wait_sim_time(page, 1.2)
-    assert int(page.locator('[data-plot="q"] svg').get_attribute("data-points")) >= 10
+    assert chart_points(page, "q") >= 10
     # τ = g(θ) from rest: nothing moves
     for got, want in zip(q_sliders(page, 3), q0, strict=True):
         assert abs(got - want) < 1e-7
-    tau = page.locator('[data-plot="tau"] path[data-series="applied"]')
-    grav = page.locator('[data-plot="tau"] path[data-series="gravity"]')
-    assert float(tau.get_attribute("data-last")) == pytest.approx(
-        float(grav.get_attribute("data-last")), abs=1e-9
+    assert series_attr(page, "tau", "applied", "data-last") == pytest.approx(
+        series_attr(page, "tau", "gravity", "data-last"), abs=1e-9
     )
 
     # pause: the clock stops (the reply carries the state at the pause)
@@ -160,6 +210,35 @@ def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
     err.wait_for(state="visible")
     assert "action must be" in err.inner_text()
     assert page.locator('[data-sim="status"]').get_attribute("data-status") == "error"
+    assert not page.js_errors
+
+
+def test_sim_new_source_mid_run_keeps_clock_and_energies(page, shot):
+    """PD control switched on while the arm falls (friction on): an update, the run carries on —
+    time, the friction loss and the work keep growing from where they were."""
+    sent = sim_actions(page)
+    open_lab(page, "/lab/planar-3r?mode=sim&q=0.4,0.6,-0.3&qd=0,0,0")
+    sim_ready(page)
+    page.select_option('[data-sim-setting="speed"]', "2")
+    page.click('[data-sim-action="play"]')
+    wait_sim_time(page, 1.0)
+    loss_before = series_attr(page, "energy", "friction_loss", "data-last")
+    assert loss_before > 0, "friction took energy out while the arm fell"
+    t_before = sim_time(page)
+    n_sent = len(sent)
+    page.select_option('[data-sim-setting="source"]', "pd")
+    wait_sim_time(page, t_before + 0.8)
+    new = sent[n_sent:]
+    assert [m["action"] for m in new] == ["update"], new
+    assert new[0]["source"]["kind"] == "pd" and "q" not in new[0] and "qd" not in new[0]
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "playing"
+    assert series_attr(page, "energy", "friction_loss", "data-last") > loss_before
+    assert series_attr(page, "energy", "friction_loss", "data-min") == pytest.approx(0, abs=1e-9), (
+        "the plot still shows the run from t = 0"
+    )
+    assert abs(series_attr(page, "energy", "work_in", "data-last")) > 0, "the PD drives put work in"
+    assert page.locator(".drift-line").get_attribute("data-verdict") in ("flat", "small")
+    shot(page, "pd-mid-run")
     assert not page.js_errors
 
 
@@ -277,6 +356,14 @@ def test_lagrange_refuses_large_robots_with_a_reason(page, api, shot):
     text = box.inner_text()
     assert body["detail"] in text, "the server's message is shown"
     assert "O(n⁴)" in text and "n = 7" in text and "URDF" in text
+    # the lecture's counts for n = 7, as GET /api/opcounts sends them (no copy of the formulas here)
+    page.wait_for_selector("[data-lg-refusal][data-lecture-mul]", timeout=15_000)
+    status, counts = api("GET", "/api/opcounts?n_max=7")
+    assert status == 200
+    lec = counts[6]["lecture"]
+    assert box.get_attribute("data-lecture-mul") == f"{lec['newton_euler']['mul']},{lec['lagrange']['mul']}"
+    text = box.inner_text()
+    assert f"{lec['lagrange']['mul']:,}".replace(",", "\u2009") in text
     assert page.locator('[data-lg-action="evaluate"]').is_hidden()
     assert page.locator("[data-lg-math]").count() == 0
     shot(page, "panda")
@@ -314,10 +401,20 @@ def test_compare_page_table_plot_and_ratio(page, api, shot):
     app = float(page.locator('[data-ratio="app-mul"][data-n="6"]').get_attribute("data-value"))
     assert app == pytest.approx(r6["lagrange"]["mul"] / r6["newton_euler"]["mul"])
     assert "100×" in page.locator("#cmp-ratio").inner_text()
-    # the log plot: counted points and the lecture's curves
+    # the log plot (uPlot): counted points with markers and the lecture's curves, all 12 n
     for key in ("ne", "la", "ne_lecture", "la_lecture"):
-        assert int(page.locator(f'#cmp-plot path[data-series="{key}"]').get_attribute("data-count")) >= 12
-    assert page.locator("#cmp-plot circle.tp-marker").count() == 24
+        item = page.locator(f'#cmp-plot .tplot-item[data-series="{key}"]')
+        assert int(item.get_attribute("data-count")) == 12, key
+        assert int(item.get_attribute("data-markers")) == (12 if key in ("ne", "la") else 0), key
+    la_lecture = page.locator('#cmp-plot .tplot-item[data-series="la_lecture"]')
+    assert float(la_lecture.get_attribute("data-last")) == counts[11]["lecture"]["lagrange"]["mul"]
+    assert page.locator("#cmp-plot canvas").count() >= 1
+    # hovering shows the values at an n in the legend
+    page.locator("#cmp-plot .u-over").hover()  # scrolled into view, the cursor in the middle
+    page.wait_for_function(
+        "() => document.querySelector('#cmp-plot [data-series=\"ne\"] .tplot-value')"
+        ".textContent.includes('n =')"
+    )
     assert (
         "O(n)" in page.locator("#cmp-methods").inner_text()
         and "O(n⁴)" in page.locator("#cmp-methods").inner_text()

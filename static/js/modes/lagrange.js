@@ -9,12 +9,17 @@
 // Test hooks: [data-lg-math="<key>"] (the rendered expressions), [data-lg="tau|n|g"][data-joint]
 // and [data-lg="M"][data-joint][data-col] (Lagrange's numbers, data-value), [data-ne="…"] (the
 // /dynamics numbers), [data-diff="…"], [data-lg-state] (the state evaluated, JSON),
-// [data-lg-refusal] (the box shown when the server refuses).
+// [data-lg-refusal] (the box shown when the server refuses; data-lecture-mul="ne,la" once the lecture's
+// counts for this n have arrived from GET /api/opcounts).
+//
+// The torque parts' TeX, colours and units come from static/notation.json (js/notation.js); the
+// lecture's operation counts from GET /api/opcounts (field `lecture`).
 
 import { t, getLang, apply as applyI18n } from "../i18n.js";
 import { registerStrings } from "./shared/strings.js";
 import { api as http, ApiError } from "../api.js";
 import { tex } from "../math.js";
+import { loadNotation } from "../notation.js";
 import { el, tr, ensureModesCss, copyText, sig, sci, int } from "./shared/dom.js";
 
 const stringsReady = registerStrings({
@@ -60,7 +65,9 @@ const stringsReady = registerStrings({
     "lg.q_note": "The slide writes “Für die Bewegungsgleichung mit Drehmoment-Vektor Q gilt …”: the Q is a stray symbol; the vector on both sides is τ.",
     "lg.refused.title": "No symbolic Lagrange for this robot",
     "lg.refused.server": "The server says: {detail}",
-    "lg.refused.why": "Symbolic Lagrange stops at three joints here (and needs a DH table). The expressions of M(θ), n(θ, θ̇) and g(θ) grow like O(n⁴): the lecture counts 32n⁴ + 86n³ + 171n² + 53n − 128 multiplications for Lagrange against 126n − 99 for Newton–Euler. For this robot's n = {n} that is {la} against {ne}, about {ratio}× as many. The closed form of such an arm fills pages; Newton–Euler computes the same τ numerically, link by link, in microseconds.",
+    "lg.refused.why": "Symbolic Lagrange stops at three joints here (and needs a DH table). The expressions of M(θ), n(θ, θ̇) and g(θ) grow like O(n⁴) with the number of joints, here n = {n}.",
+    "lg.refused.counts": "The lecture counts {la} multiplications for Lagrange against {ne} for Newton–Euler at n = {n}, about {ratio}× as many.",
+    "lg.refused.closed": "The closed form of such an arm fills pages; Newton–Euler computes the same τ numerically, link by link, in microseconds.",
     "lg.refused.urdf": "This robot is defined by a URDF file: there is no DH table to derive from.",
     "lg.refused.use": "Use the Newton–Euler tab for this robot; the comparison page shows the effort of both methods.",
     "lg.error": "Lagrange: {detail}",
@@ -107,20 +114,22 @@ const stringsReady = registerStrings({
     "lg.q_note": "Auf der Folie steht „Für die Bewegungsgleichung mit Drehmoment-Vektor Q gilt …“: Das Q ist ein verirrtes Symbol; gemeint ist auf beiden Seiten der Vektor τ.",
     "lg.refused.title": "Kein symbolischer Lagrange für diesen Roboter",
     "lg.refused.server": "Der Server meldet: {detail}",
-    "lg.refused.why": "Der symbolische Lagrange endet hier bei drei Gelenken (und braucht eine DH-Tabelle). Die Ausdrücke von M(θ), n(θ, θ̇) und g(θ) wachsen mit O(n⁴): Die Vorlesung zählt für Lagrange 32n⁴ + 86n³ + 171n² + 53n − 128 Multiplikationen gegenüber 126n − 99 für Newton–Euler. Für n = {n} Gelenke dieses Roboters sind das {la} gegenüber {ne}, etwa {ratio}-mal so viele. Die geschlossene Form eines solchen Arms füllt Seiten; Newton–Euler rechnet dasselbe τ numerisch, Armteil für Armteil, in Mikrosekunden.",
+    "lg.refused.why": "Der symbolische Lagrange endet hier bei drei Gelenken (und braucht eine DH-Tabelle). Die Ausdrücke von M(θ), n(θ, θ̇) und g(θ) wachsen mit O(n⁴) mit der Zahl der Gelenke, hier n = {n}.",
+    "lg.refused.counts": "Die Vorlesung zählt für n = {n} Gelenke {la} Multiplikationen für Lagrange gegenüber {ne} für Newton–Euler, etwa {ratio}-mal so viele.",
+    "lg.refused.closed": "Die geschlossene Form eines solchen Arms füllt Seiten; Newton–Euler rechnet dasselbe τ numerisch, Armteil für Armteil, in Mikrosekunden.",
     "lg.refused.urdf": "Dieser Roboter ist durch eine URDF-Datei beschrieben: Es gibt keine DH-Tabelle, aus der sich herleiten ließe.",
     "lg.refused.use": "Für diesen Roboter den Reiter Newton–Euler verwenden; die Vergleichsseite zeigt den Aufwand beider Verfahren.",
     "lg.error": "Lagrange: {detail}",
   },
 });
 
-export const lectureNE = (n) => 126 * n - 99;
-export const lectureLagrange = (n) => 32 * n ** 4 + 86 * n ** 3 + 171 * n ** 2 + 53 * n - 128;
-
 const TH = "\\theta";
 const DTH = "\\dot{\\theta}";
-const DDTH = "\\ddot{\\theta}";
 const VEC = (s) => `\\vec{${s}}`;
+/** A part's TeX of the notation table (in θ) with θ as the vector of all joints, as on the slides. */
+const vecTex = (src) => src.replace(/\\theta/g, VEC(TH));
+/** The largest n of GET /api/opcounts. */
+const OPCOUNTS_N_MAX = 12;
 
 let mode = null;
 
@@ -139,9 +148,9 @@ function forDisplay(src) {
 
 export async function activate(api, panel) {
   ensureModesCss();
-  await stringsReady;
+  const [notation] = await Promise.all([loadNotation(), stringsReady]);
   deactivate();
-  mode = new LagrangeMode(api, panel);
+  mode = new LagrangeMode(api, panel, notation);
   await mode.start();
 }
 
@@ -152,8 +161,9 @@ export function deactivate() {
 }
 
 class LagrangeMode {
-  constructor(api, panel) {
+  constructor(api, panel, notation) {
     this.api = api;
+    this.N = notation;
     this.panel = panel;
     this.robot = api.robot;
     this.n = this.robot.dof;
@@ -214,7 +224,7 @@ class LagrangeMode {
   }
 
   compareHref() {
-    const from = location.pathname + location.search;
+    const from = this.api.link();
     return `/compare?lang=${getLang()}&from=${encodeURIComponent(from)}`;
   }
 
@@ -231,6 +241,7 @@ class LagrangeMode {
     }
     if (!this.alive) return;
     this.data = res;
+    this.colourSections();
     this.statusEl.dataset.lgStatus = "ready";
     this.renderStatus();
     this.renderMath();
@@ -250,20 +261,46 @@ class LagrangeMode {
 
   showRefusal(detail) {
     this.refusal = detail;
+    this.renderRefusal();
+    this.evalBtn.hidden = true; // nothing to evaluate
+    this.loadLectureCounts();
+  }
+
+  /** The lecture's counts for this robot's n, from GET /api/opcounts (the server's one copy). */
+  async loadLectureCounts() {
+    if (this.lecture || this.n > OPCOUNTS_N_MAX) return;
+    try {
+      const rows = await http(`/api/opcounts?n_max=${this.n}`);
+      this.lecture = rows.find((r) => r.n === this.n)?.lecture || null;
+    } catch (exc) {
+      console.warn("opcounts", exc); // the refusal stands without the numbers
+      return;
+    }
+    if (this.alive && this.lecture) this.renderRefusal();
+  }
+
+  renderRefusal() {
     const n = this.n;
-    const la = lectureLagrange(n);
-    const ne = lectureNE(n);
+    const L = this.lecture;
+    const counts = L
+      ? t("lg.refused.counts", { n, la: int(L.lagrange.mul), ne: int(L.newton_euler.mul), ratio: Math.round(L.lagrange.mul / L.newton_euler.mul) })
+      : "";
     const box = this.refusalEl;
+    if (L) box.dataset.lectureMul = `${L.newton_euler.mul},${L.lagrange.mul}`;
     box.replaceChildren(
       el("div", { class: "lg-refusal-body" },
         el("h3", { text: t("lg.refused.title") }),
-        el("p", { class: "lg-server", dataset: { lgServer: "" }, text: t("lg.refused.server", { detail }) }),
+        el("p", { class: "lg-server", dataset: { lgServer: "" }, text: t("lg.refused.server", { detail: this.refusal }) }),
         this.robot.source === "urdf" ? el("p", { text: t("lg.refused.urdf") }) : null,
-        el("p", { class: "lg-why", text: t("lg.refused.why", { n, la: int(la), ne: int(ne), ratio: Math.round(la / ne) }) }),
+        el("p", { class: "lg-why", text: `${t("lg.refused.why", { n })} ${counts} ${t("lg.refused.closed")}` }),
         el("p", {}, t("lg.refused.use"), " ", el("a", { href: this.compareHref(), target: "_blank", rel: "noopener", text: t("lg.compare") }))),
     );
     box.hidden = false;
-    this.evalBtn.hidden = true; // nothing to evaluate
+  }
+
+  /** The sections of M, n and g in their part's colour (static/notation.json). */
+  colourSections() {
+    this.sectionColour = { M: this.N.COLOURS.inertial, n: this.N.COLOURS.coriolis, g: this.N.COLOURS.gravity };
   }
 
   // ---- the expressions --------------------------------------------------------------------------
@@ -294,7 +331,9 @@ class LagrangeMode {
   }
 
   section(key, ...rows) {
-    return el("section", { class: "card lg-sec", dataset: { lgSection: key } }, tr("h3", `lg.sec.${key}`, t), ...rows);
+    const colour = this.sectionColour?.[key];
+    return el("section", { class: `card lg-sec${colour ? " part" : ""}`, dataset: { lgSection: key }, style: colour ? `--part:${colour}` : null },
+      tr("h3", `lg.sec.${key}`, t), ...rows);
   }
 
   labelText(key, params) {
@@ -310,7 +349,7 @@ class LagrangeMode {
     const eq = this.section(
       "equation",
       this.fixedRow(null, `\\tau_i = \\frac{d}{dt}\\frac{\\partial l}{\\partial ${DTH}_i} - \\frac{\\partial l}{\\partial ${TH}_i}\\quad(^{1}),\\qquad l(${VEC(TH)}, \\dot{${VEC(TH)}}) = e_{kin}(${VEC(TH)}, \\dot{${VEC(TH)}}) - e_{pot}(${VEC(TH)})`, "lagrange_equation"),
-      this.fixedRow(null, `${VEC("\\tau")} = \\frac{d}{dt}\\frac{\\partial e_{kin}}{\\partial \\dot{${VEC(TH)}}} - \\frac{\\partial e_{kin}}{\\partial ${VEC(TH)}} + \\frac{\\partial e_{pot}}{\\partial ${VEC(TH)}} = M(${VEC(TH)})\\,\\ddot{${VEC(TH)}} + n(${VEC(TH)}, \\dot{${VEC(TH)}}) + g(${VEC(TH)})`, "manipulator_equation"),
+      this.fixedRow(null, `${VEC("\\tau")} = \\frac{d}{dt}\\frac{\\partial e_{kin}}{\\partial \\dot{${VEC(TH)}}} - \\frac{\\partial e_{kin}}{\\partial ${VEC(TH)}} + \\frac{\\partial e_{pot}}{\\partial ${VEC(TH)}} = ${["inertial", "coriolis", "gravity"].map((p) => vecTex(this.N.partTex(p))).join(" + ")}`, "manipulator_equation"),
     );
     const ekinRows = [
       this.fixedRow(null, `e_{kin,i} = \\underbrace{\\tfrac{1}{2}\\, m_i\\, ${VEC("v")}_{C_i}^{T}\\, ${VEC("v")}_{C_i}}_{\\text{${this.plain("lg.part.lin")}}} + \\underbrace{\\tfrac{1}{2}\\, {}^{i}${VEC("\\omega")}_i^{T}\\; {}^{C}I_i\\; {}^{i}${VEC("\\omega")}_i}_{\\text{${this.plain("lg.part.rot")}}}`, "e_kin_general"),
@@ -340,8 +379,8 @@ class LagrangeMode {
       this.section("ekin", ...ekinRows),
       this.section("epot", ...epotRows),
       this.section("M", this.row(null, `M(${VEC(TH)})`, "M")),
-      this.section("n", this.row(null, `n(${VEC(TH)}, \\dot{${VEC(TH)}})`, "n")),
-      this.section("g", this.row(null, `g(${VEC(TH)})`, "g")),
+      this.section("n", this.row(null, vecTex(this.N.partTex("coriolis")), "n")),
+      this.section("g", this.row(null, vecTex(this.N.partTex("gravity")), "g")),
       this.section("tau", this.row(null, `${VEC("\\tau")} = M\\ddot{${VEC(TH)}} + n + g`, "tau")),
     );
   }
@@ -400,7 +439,7 @@ class LagrangeMode {
 
   renderEval(body, lg, ne) {
     const n = this.n;
-    const unit = (i) => (this.robot.joints[i].type === "prismatic" ? "N" : "N·m");
+    const unit = (i) => this.N.unit("tau", this.robot.joints[i].type === "prismatic");
     const cell = (attr, key, i, v, extra = {}) => el("td", { class: "num", dataset: { [attr]: key, joint: String(i), value: String(v), ...extra }, text: sig(v, 6) });
     const diffCell = (key, i, v) => el("td", { class: "num diff", dataset: { diff: key, joint: String(i), value: String(v) }, text: sci(v, 2) });
     const head = (...keys) => el("thead", {}, el("tr", {}, ...keys.map((k) => (k.startsWith("lg.") ? tr("th", k, t) : el("th", { html: k })))));

@@ -1,76 +1,155 @@
-// Plots as inline SVG, no library: a scrolling time plot for the simulation (last ~10 s) and a
-// log-scale plot for the comparison page. Drawn in CSS pixels (viewBox = the element's size), so
-// text never scales with the card.
+// Plots drawn by uPlot (vendored in static/vendor/uplot/, see its README; no CDN): a scrolling time
+// plot for the simulation (the last ~10 s) and a log-scale plot for the comparison page. uPlot draws
+// the canvas (axes, grid, lines, points); this file keeps what the pages need around it: an HTML
+// legend with the newest values (translatable, readable on a projector), the y range with a minimum
+// span, dashed target lines, and the test hooks.
 //
-// Test hooks: the <svg> carries data-points (samples kept in the window) and each series' path
-// data-series="<key>" with data-count (points drawn) and data-last (the newest value).
+// Test hooks: the chart element .tplot-chart carries data-points (samples in the window) and
+// data-draws (canvas redraws so far); each legend item [data-series="<key>"] carries data-color,
+// data-count (finite points of the series in the visible window, as handed to uPlot), data-last (the
+// newest value), data-min / data-max (over the visible window); LogPlot items also data-markers.
 
 import { el } from "./dom.js";
 
-const NS = "http://www.w3.org/2000/svg";
+const SCRIPT = "/static/vendor/uplot/uPlot.iife.min.js";
+const STYLE = "/static/vendor/uplot/uPlot.min.css";
 const MINUS = "\u2212";
 
-function svgEl(tag, attrs = {}) {
-  const n = document.createElementNS(NS, tag);
-  for (const [k, v] of Object.entries(attrs)) if (v != null) n.setAttribute(k, String(v));
-  return n;
+function loadUPlot() {
+  if (!document.querySelector(`link[href="${STYLE}"]`)) document.head.append(el("link", { rel: "stylesheet", href: STYLE }));
+  if (globalThis.uPlot) return Promise.resolve(globalThis.uPlot);
+  return new Promise((resolve, reject) => {
+    const s = el("script", { src: SCRIPT });
+    s.onload = () => resolve(globalThis.uPlot);
+    s.onerror = () => reject(new Error(`${SCRIPT} could not be loaded`));
+    document.head.append(s);
+  });
 }
 
-/** About `count` round tick values covering [lo, hi]. */
-export function niceTicks(lo, hi, count = 4) {
-  if (!(hi > lo)) return [lo];
-  const raw = (hi - lo) / count;
-  const mag = 10 ** Math.floor(Math.log10(raw));
-  const step = [1, 2, 2.5, 5, 10].map((f) => f * mag).find((s) => s >= raw) || 10 * mag;
-  const out = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
-  return out;
+const uPlot = await loadUPlot();
+
+/** The page's colours and font (static/css/app.css) for the canvas. */
+function theme() {
+  const css = getComputedStyle(document.documentElement);
+  const v = (name, fallback) => css.getPropertyValue(name).trim() || fallback;
+  return { muted: v("--muted", "#4f5866"), font: v("--font", "system-ui, sans-serif"), grid: "#e6eaef", frame: "#c9d0d8" };
 }
 
+function dashArray(dash) {
+  if (!dash) return undefined;
+  return Array.isArray(dash) ? dash : String(dash).split(/[\s,]+/).map(Number);
+}
+
+/** Tick labels with a real minus sign, exponent form for huge or tiny values. */
 function tickText(v, step) {
   const a = Math.abs(v);
   let s;
   if (a !== 0 && (a >= 1e5 || a < 1e-3)) s = v.toExponential(1);
-  else {
-    const dec = Math.max(0, Math.min(6, -Math.floor(Math.log10(step || 1) + 1e-9)));
-    s = v.toFixed(dec);
-  }
+  else s = v.toFixed(Math.max(0, Math.min(6, -Math.floor(Math.log10(step || 1) + 1e-9))));
   return s.replace("-", MINUS);
 }
 
+function axis(th, extra = {}) {
+  return {
+    stroke: th.muted,
+    font: `11px ${th.font}`,
+    labelFont: `600 11px ${th.font}`,
+    grid: { stroke: th.grid, width: 1 },
+    ticks: { stroke: th.frame, width: 1, size: 4 },
+    ...extra,
+  };
+}
+
+/** The shared HTML legend: a swatch, the label and a value per series. */
+class Legend {
+  constructor(extraClass = "") {
+    this.node = el("div", { class: `tplot-legend ${extraClass}`.trim() });
+    this.items = new Map();
+  }
+
+  set(series) {
+    this.items.clear();
+    this.node.replaceChildren(
+      ...series.map((s) => {
+        const label = el("span", { class: "tplot-label", text: s.label });
+        const value = el("span", { class: "tplot-value" });
+        const item = el("span", { class: "tplot-item", dataset: { series: s.key, color: s.color }, style: `--c:${s.color}` },
+          el("span", { class: `tplot-swatch${s.dash ? " dashed" : ""}` }), label, value);
+        this.items.set(s.key, { item, label, value });
+        return item;
+      }),
+    );
+  }
+
+  item(key) {
+    return this.items.get(key);
+  }
+}
+
+/** Follow the element's size (uPlot needs pixel sizes); calls `fn(width, height)`. */
+function watchSize(node, fn) {
+  if (!globalThis.ResizeObserver) return null;
+  const ro = new ResizeObserver(() => fn(Math.round(node.clientWidth), Math.round(node.clientHeight)));
+  ro.observe(node);
+  return ro;
+}
+
 /**
- * A time plot: `new TimePlot(container, {series, unit, window})`, then `push(t, {key: value})`.
- * series: [{key, label, color, width?, dash?}]; `refLines`: [{y, color}] drawn dashed (targets).
+ * A time plot: `new TimePlot(container, {series, unit, window, title})`, then `push(t, {key: value})`.
+ * series: [{key, label, color, width?, dash?}]; `setRefLines([{y, color}])` draws dashed lines
+ * (targets). Samples older than the window (plus a margin) are dropped; time going back clears it.
  */
 export class TimePlot {
   constructor(container, { series = [], unit = "", window: span = 10, title = "" } = {}) {
-    this.container = container;
     this.window = span;
     this.unit = unit;
     this.series = [];
     this.data = []; // [{t, v: {key: value}}]
     this.refLines = [];
     this.pending = false;
-    this.size = { w: 0, h: 0 };
-    this.svg = svgEl("svg", { class: "tplot-svg", role: "img", "aria-label": title });
-    this.svg.dataset.points = "0";
-    this.legend = el("div", { class: "tplot-legend" });
-    container.replaceChildren(this.svg, this.legend);
+    this.draws = 0;
+    this.chart = el("div", { class: "tplot-chart", role: "img", "aria-label": title, dataset: { points: "0", draws: "0" } });
+    this.legend = new Legend();
+    container.replaceChildren(this.chart, this.legend.node);
     this.setSeries(series);
-    if (globalThis.ResizeObserver) {
-      this.ro = new ResizeObserver(() => this.schedule());
-      this.ro.observe(this.svg);
-    }
+    this.ro = watchSize(this.chart, (w, h) => {
+      if (this.u && w > 0 && h > 0 && (w !== this.u.width || h !== this.u.height)) this.u.setSize({ width: w, height: h });
+    });
   }
 
+  /** New series (another joint, another language): the chart is built again, the samples kept. */
   setSeries(series) {
     this.series = series.map((s) => ({ width: 1.8, ...s }));
-    this.legend.replaceChildren(
-      ...this.series.map((s) => {
-        const item = el("span", { class: "tplot-item", dataset: { series: s.key }, style: `--c:${s.color}` });
-        item.append(el("span", { class: `tplot-swatch${s.dash ? " dashed" : ""}` }), el("span", { class: "tplot-label", text: s.label }), el("span", { class: "tplot-value" }));
-        return item;
-      }),
+    this.legend.set(this.series);
+    this.u?.destroy();
+    const th = theme();
+    const w = Math.max(120, this.chart.clientWidth || 320);
+    const h = Math.max(80, this.chart.clientHeight || 150);
+    this.u = new uPlot(
+      {
+        width: w,
+        height: h,
+        legend: { show: false },
+        cursor: { show: false },
+        padding: [14, 8, 0, 0],
+        scales: {
+          x: { time: false, range: () => this.xRange() },
+          y: { range: () => this.yRange() },
+        },
+        axes: [
+          axis(th, { label: "t [s]", labelSize: 16, size: 22, values: (u, vals) => vals.map((v) => tickText(v, 1)) }),
+          axis(th, {
+            label: () => (this.unit ? `[${this.unit}]` : ""),
+            labelSize: 14,
+            size: 44,
+            values: (u, vals) => vals.map((v) => tickText(v, vals.length > 1 ? Math.abs(vals[1] - vals[0]) : 1)),
+          }),
+        ],
+        series: [{}, ...this.series.map((s) => ({ stroke: s.color, width: s.width, dash: dashArray(s.dash), points: { show: false }, spanGaps: false }))],
+        hooks: { draw: [(u) => this.drawRefLines(u)] },
+      },
+      (this.cols = this.arrays()),
+      this.chart,
     );
     this.schedule();
   }
@@ -79,10 +158,9 @@ export class TimePlot {
   relabel(labels) {
     for (const s of this.series) {
       if (labels[s.key] != null) s.label = labels[s.key];
-      const item = this.legend.querySelector(`[data-series="${CSS.escape(s.key)}"] .tplot-label`);
-      if (item) item.textContent = s.label;
+      const it = this.legend.item(s.key);
+      if (it) it.label.textContent = s.label;
     }
-    this.schedule();
   }
 
   setUnit(unit) {
@@ -91,18 +169,18 @@ export class TimePlot {
   }
 
   setRefLines(lines) {
-    this.refLines = lines || [];
+    this.refLines = (lines || []).filter((r) => Number.isFinite(r.y));
     this.schedule();
   }
 
   clear() {
     this.data = [];
-    this.svg.dataset.points = "0";
-    for (const v of this.legend.querySelectorAll(".tplot-value")) v.textContent = "";
+    this.chart.dataset.points = "0";
+    for (const s of this.series) this.legend.item(s.key).value.textContent = "";
     this.schedule();
   }
 
-  /** Add a sample (time in s). Older samples than the window (plus a margin) are dropped. */
+  /** Add a sample (time in s); `format(v, key)` writes the legend's value. */
   push(t, values, format = (v) => v.toFixed(3)) {
     const last = this.data[this.data.length - 1];
     if (last && t < last.t) this.data = []; // time went back: a new run
@@ -112,13 +190,19 @@ export class TimePlot {
     let k = 0;
     while (k < this.data.length && this.data[k].t < cut) k++;
     if (k) this.data.splice(0, k);
-    this.svg.dataset.points = String(this.data.length);
+    this.chart.dataset.points = String(this.data.length);
     for (const s of this.series) {
-      const item = this.legend.querySelector(`[data-series="${CSS.escape(s.key)}"] .tplot-value`);
       const v = values[s.key];
-      if (item) item.textContent = Number.isFinite(v) ? `= ${format(v, s.key).replace("-", MINUS)}` : "";
+      this.legend.item(s.key).value.textContent = Number.isFinite(v) ? `= ${format(v, s.key).replace("-", MINUS)}` : "";
     }
     this.schedule();
+  }
+
+  destroy() {
+    this.ro?.disconnect();
+    this.pending = false;
+    this.u?.destroy();
+    this.u = null;
   }
 
   schedule() {
@@ -133,190 +217,170 @@ export class TimePlot {
     setTimeout(run, 120); // rAF pauses in background tabs and is slow while software WebGL draws
   }
 
-  destroy() {
-    this.ro?.disconnect();
-    this.pending = false;
+  xRange() {
+    const d = this.data;
+    const end = d.length ? Math.max(d[d.length - 1].t, this.window) : this.window;
+    return [end - this.window, end];
   }
 
-  draw() {
-    const svg = this.svg;
-    const w = Math.max(120, Math.round(svg.clientWidth || 320));
-    const h = Math.max(80, Math.round(svg.clientHeight || 160));
-    svg.setAttribute("viewBox", `0 0 ${w} ${h}`);
-    const m = { l: 52, r: 10, t: 16, b: 20 }; // the unit and "t [s]" sit in the top margin
-    const pw = w - m.l - m.r;
-    const ph = h - m.t - m.b;
-    const data = this.data;
-    const tEnd = data.length ? Math.max(data[data.length - 1].t, this.window) : this.window;
-    const tStart = tEnd - this.window;
-    const visible = data.filter((d) => d.t >= tStart - 1e-9);
+  /** The samples in the visible window, as uPlot's columns [t, series…] (null where not finite). */
+  arrays() {
+    const [t0] = this.xRange();
+    const vis = this.data.filter((d) => d.t >= t0 - 1e-9);
+    return [vis.map((d) => d.t), ...this.series.map((s) => vis.map((d) => (Number.isFinite(d.v[s.key]) ? d.v[s.key] : null)))];
+  }
+
+  yRange() {
     let lo = Infinity;
     let hi = -Infinity;
-    for (const d of visible) {
-      for (const s of this.series) {
-        const v = d.v[s.key];
-        if (Number.isFinite(v)) {
+    for (const col of (this.cols || []).slice(1)) {
+      for (const v of col) {
+        if (v != null) {
           lo = Math.min(lo, v);
           hi = Math.max(hi, v);
         }
       }
     }
     for (const r of this.refLines) {
-      if (Number.isFinite(r.y)) {
-        lo = Math.min(lo, r.y);
-        hi = Math.max(hi, r.y);
-      }
+      lo = Math.min(lo, r.y);
+      hi = Math.max(hi, r.y);
     }
-    if (!Number.isFinite(lo)) {
-      lo = -1;
-      hi = 1;
-    }
+    if (!Number.isFinite(lo)) [lo, hi] = [-1, 1];
     // a flat signal gets a small band around it, so rounding noise does not fill the plot
     const minSpan = Math.max(Math.abs(lo), Math.abs(hi)) * 0.02 || 1e-3;
     if (hi - lo < minSpan) {
       const mid = (hi + lo) / 2;
-      lo = mid - minSpan / 2;
-      hi = mid + minSpan / 2;
+      [lo, hi] = [mid - minSpan / 2, mid + minSpan / 2];
     }
     const pad = (hi - lo) * 0.08;
-    lo -= pad;
-    hi += pad;
-    const X = (t) => m.l + ((t - tStart) / this.window) * pw;
-    const Y = (v) => m.t + (1 - (v - lo) / (hi - lo)) * ph;
+    return [lo - pad, hi + pad];
+  }
 
-    const g = [];
-    const yt = niceTicks(lo, hi, Math.max(2, Math.min(5, Math.floor(ph / 34))));
-    const ystep = yt.length > 1 ? yt[1] - yt[0] : hi - lo;
-    for (const v of yt) {
-      const y = Y(v);
-      g.push(svgEl("line", { x1: m.l, x2: w - m.r, y1: y, y2: y, class: v === 0 ? "tp-zero" : "tp-grid" }));
-      const tx = svgEl("text", { x: m.l - 5, y: y + 3.5, class: "tp-tick", "text-anchor": "end" });
-      tx.textContent = tickText(v, ystep);
-      g.push(tx);
-    }
-    for (const tv of niceTicks(tStart, tEnd, Math.max(2, Math.min(10, Math.floor(pw / 60))))) {
-      if (tv < tStart - 1e-9) continue;
-      const x = X(tv);
-      g.push(svgEl("line", { x1: x, x2: x, y1: m.t, y2: m.t + ph, class: "tp-grid" }));
-      const tx = svgEl("text", { x, y: h - 5, class: "tp-tick", "text-anchor": "middle" });
-      tx.textContent = `${tickText(tv, 1)}`;
-      g.push(tx);
-    }
-    const unit = svgEl("text", { x: m.l - 5, y: m.t - 5, class: "tp-unit", "text-anchor": "end" });
-    unit.textContent = this.unit ? `[${this.unit}]` : "";
-    const tlabel = svgEl("text", { x: w - m.r, y: m.t - 5, class: "tp-unit", "text-anchor": "end" });
-    tlabel.textContent = "t [s]";
-    g.push(svgEl("rect", { x: m.l, y: m.t, width: pw, height: ph, class: "tp-frame" }));
+  drawRefLines(u) {
+    const { ctx, bbox } = u;
+    ctx.save();
+    ctx.setLineDash([5 * devicePixelRatio, 4 * devicePixelRatio]);
+    ctx.lineWidth = 1.3 * devicePixelRatio;
+    ctx.globalAlpha = 0.8;
     for (const r of this.refLines) {
-      if (!Number.isFinite(r.y)) continue;
-      g.push(svgEl("line", { x1: m.l, x2: w - m.r, y1: Y(r.y), y2: Y(r.y), stroke: r.color, class: "tp-ref" }));
+      const y = Math.round(u.valToPos(r.y, "y", true));
+      ctx.strokeStyle = r.color;
+      ctx.beginPath();
+      ctx.moveTo(bbox.left, y);
+      ctx.lineTo(bbox.left + bbox.width, y);
+      ctx.stroke();
     }
-    for (const s of this.series) {
-      let d = "";
-      let count = 0;
-      for (const p of visible) {
-        const v = p.v[s.key];
-        if (!Number.isFinite(v)) continue;
-        d += `${count ? "L" : "M"}${X(p.t).toFixed(1)},${Y(v).toFixed(1)}`;
-        count++;
+    ctx.restore();
+  }
+
+  draw() {
+    if (!this.u) return;
+    const cols = this.arrays();
+    this.cols = cols; // yRange() reads them while uPlot scales
+    this.u.setData(cols, true);
+    this.draws += 1;
+    this.chart.dataset.draws = String(this.draws);
+    this.series.forEach((s, k) => {
+      const vals = cols[k + 1].filter((v) => v != null);
+      const ds = this.legend.item(s.key).item.dataset;
+      ds.count = String(vals.length);
+      if (vals.length) {
+        ds.last = String(vals[vals.length - 1]);
+        ds.min = String(Math.min(...vals));
+        ds.max = String(Math.max(...vals));
+      } else {
+        for (const a of ["last", "min", "max"]) delete ds[a];
       }
-      const path = svgEl("path", {
-        d: d || "M0,0",
-        fill: "none",
-        stroke: s.color,
-        "stroke-width": s.width,
-        "stroke-dasharray": s.dash || null,
-        "stroke-linejoin": "round",
-        class: "tp-line",
-        "data-series": s.key,
-        "data-count": count,
-      });
-      if (!d) path.setAttribute("visibility", "hidden");
-      const lastV = visible.length ? visible[visible.length - 1].v[s.key] : null;
-      if (Number.isFinite(lastV)) path.dataset.last = String(lastV);
-      g.push(path);
-    }
-    g.push(unit, tlabel);
-    svg.replaceChildren(...g);
+    });
   }
 }
 
+const SUPERSCRIPT = "⁰¹²³⁴⁵⁶⁷⁸⁹";
+
 /**
- * A log-scale plot of y over integer x: `drawLogPlot(svg, {x: [..], series: [{key, label, color,
- * points: [[x, y]], dash?, markers?}], xLabel, yLabel})`. Returns nothing; redraw on resize.
+ * A log-scale plot of y over x: `new LogPlot(container, {title})`, then `set({series: [{key, label,
+ * color, points: [[x, y]], dash?, width?, markers?}], xLabel, yLabel})`. All series share the x values
+ * of the first one; y ≤ 0 is left out. Hovering shows the values at an x in the legend.
  */
-export function drawLogPlot(svg, { series, xLabel = "", yLabel = "", xMin, xMax }) {
-  const w = Math.max(240, Math.round(svg.clientWidth || 640));
-  const h = Math.max(160, Math.round(svg.clientHeight || 360));
-  svg.setAttribute("viewBox", `0 0 ${w} ${h}`);
-  const m = { l: 64, r: 14, t: 12, b: 40 };
-  const pw = w - m.l - m.r;
-  const ph = h - m.t - m.b;
-  let lo = Infinity;
-  let hi = -Infinity;
-  for (const s of series) {
-    for (const [, y] of s.points) {
-      if (y > 0) {
-        lo = Math.min(lo, y);
-        hi = Math.max(hi, y);
-      }
-    }
+export class LogPlot {
+  constructor(container, { title = "" } = {}) {
+    this.chart = el("div", { class: "tplot-chart cmp-chart", role: "img", "aria-label": title, dataset: { points: "0", draws: "0" } });
+    this.legend = new Legend("cmp-legend");
+    container.replaceChildren(this.chart, this.legend.node);
+    this.draws = 0;
+    this.ro = watchSize(this.chart, (w, h) => {
+      if (this.u && w > 0 && h > 0 && (w !== this.u.width || h !== this.u.height)) this.u.setSize({ width: w, height: h });
+    });
   }
-  const e0 = Math.floor(Math.log10(lo));
-  const e1 = Math.ceil(Math.log10(hi));
-  const X = (x) => m.l + ((x - xMin) / (xMax - xMin)) * pw;
-  const Y = (y) => m.t + (1 - (Math.log10(y) - e0) / (e1 - e0)) * ph;
-  const g = [];
-  for (let e = e0; e <= e1; e++) {
-    const y = Y(10 ** e);
-    g.push(svgEl("line", { x1: m.l, x2: w - m.r, y1: y, y2: y, class: "tp-grid strong" }));
-    const tx = svgEl("text", { x: m.l - 6, y: y + 4, class: "tp-tick", "text-anchor": "end" });
-    tx.textContent = e <= 3 ? String(10 ** e) : `10${String(e).replace(/\d/g, (c) => "⁰¹²³⁴⁵⁶⁷⁸⁹"[c])}`;
-    g.push(tx);
-    if (e < e1) {
-      for (const f of [2, 5]) {
-        const yy = Y(f * 10 ** e);
-        g.push(svgEl("line", { x1: m.l, x2: w - m.r, y1: yy, y2: yy, class: "tp-grid" }));
-      }
-    }
-  }
-  for (let x = xMin; x <= xMax; x++) {
-    const xx = X(x);
-    g.push(svgEl("line", { x1: xx, x2: xx, y1: m.t, y2: m.t + ph, class: "tp-grid" }));
-    const tx = svgEl("text", { x: xx, y: m.t + ph + 16, class: "tp-tick", "text-anchor": "middle" });
-    tx.textContent = String(x);
-    g.push(tx);
-  }
-  g.push(svgEl("rect", { x: m.l, y: m.t, width: pw, height: ph, class: "tp-frame" }));
-  const xl = svgEl("text", { x: m.l + pw / 2, y: h - 4, class: "tp-unit", "text-anchor": "middle" });
-  xl.textContent = xLabel;
-  const yl = svgEl("text", { x: 14, y: m.t + ph / 2, class: "tp-unit", "text-anchor": "middle", transform: `rotate(-90 14 ${m.t + ph / 2})` });
-  yl.textContent = yLabel;
-  g.push(xl, yl);
-  for (const s of series) {
-    const pts = s.points.filter(([, y]) => y > 0);
-    const d = pts.map(([x, y], k) => `${k ? "L" : "M"}${X(x).toFixed(1)},${Y(y).toFixed(1)}`).join("");
-    g.push(
-      svgEl("path", {
-        d,
-        fill: "none",
-        stroke: s.color,
-        "stroke-width": s.width || 2.2,
-        "stroke-dasharray": s.dash || null,
-        class: "tp-line",
-        "data-series": s.key,
-        "data-count": pts.length,
-      }),
+
+  set({ series, xLabel = "", yLabel = "" }) {
+    this.series = series;
+    this.legend.set(series);
+    const xs = [...new Set(series.flatMap((s) => s.points.map(([x]) => x)))].sort((a, b) => a - b);
+    const cols = [xs, ...series.map((s) => {
+      const by = new Map(s.points.map(([x, y]) => [x, y]));
+      return xs.map((x) => (by.get(x) > 0 ? by.get(x) : null));
+    })];
+    this.cols = cols;
+    this.u?.destroy();
+    const th = theme();
+    this.u = new uPlot(
+      {
+        width: Math.max(240, this.chart.clientWidth || 640),
+        height: Math.max(160, this.chart.clientHeight || 360),
+        legend: { show: false },
+        cursor: { drag: { x: false, y: false }, points: { size: 8 } },
+        padding: [12, 14, 0, 0],
+        scales: { x: { time: false }, y: { distr: 3, log: 10 } },
+        axes: [
+          axis(th, { label: xLabel, labelSize: 22, font: `12px ${th.font}`, labelFont: `600 12.5px ${th.font}`, incrs: [1], values: (u, v) => v.map(String) }),
+          axis(th, {
+            label: yLabel,
+            labelSize: 22,
+            size: 58,
+            font: `12px ${th.font}`,
+            labelFont: `600 12.5px ${th.font}`,
+            values: (u, vals) => vals.map((v) => {
+              const e = Math.round(Math.log10(v));
+              if (Math.abs(v - 10 ** e) > 1e-9 * v) return "";
+              return e <= 3 ? String(10 ** e) : `10${String(e).replace(/\d/g, (c) => SUPERSCRIPT[c])}`;
+            }),
+          }),
+        ],
+        series: [{}, ...series.map((s) => ({
+          stroke: s.color,
+          width: s.width || 2.2,
+          dash: dashArray(s.dash),
+          spanGaps: true,
+          points: s.markers ? { show: true, size: 7, fill: s.color, stroke: s.color } : { show: false },
+        }))],
+        hooks: { setCursor: [(u) => this.showValues(u.cursor.idx)] },
+      },
+      cols,
+      this.chart,
     );
-    if (s.markers) {
-      for (const [x, y] of pts) {
-        const c = svgEl("circle", { cx: X(x), cy: Y(y), r: 3.4, fill: s.color, class: "tp-marker", "data-series": s.key });
-        const title = svgEl("title");
-        title.textContent = `${s.label}: n = ${x}, ${Math.round(y)}`;
-        c.append(title);
-        g.push(c);
-      }
-    }
+    this.draws += 1;
+    this.chart.dataset.draws = String(this.draws);
+    this.chart.dataset.points = String(xs.length);
+    series.forEach((s, k) => {
+      const ds = this.legend.item(s.key).item.dataset;
+      const vals = cols[k + 1].filter((v) => v != null);
+      ds.count = String(vals.length);
+      ds.markers = String(s.markers ? vals.length : 0);
+      if (vals.length) ds.last = String(vals[vals.length - 1]);
+    });
   }
-  svg.replaceChildren(...g);
+
+  showValues(idx) {
+    if (!this.cols) return;
+    this.series.forEach((s, k) => {
+      const v = idx == null ? null : this.cols[k + 1][idx];
+      this.legend.item(s.key).value.textContent = v == null ? "" : `n = ${this.cols[0][idx]}: ${Math.round(v)}`;
+    });
+  }
+
+  destroy() {
+    this.ro?.disconnect();
+    this.u?.destroy();
+  }
 }
