@@ -44,7 +44,7 @@ def _demo(args: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv[:1] == ["check"]:  # python -m app check <exercise> <file.py> [options]: app/check.py
+    if argv[:1] == ["check"]:  # python -m app check <exercise> <file.py> [options]: app/check/
         from app.check import main as check_main
 
         return check_main(argv[1:])

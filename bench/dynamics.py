@@ -4,11 +4,16 @@ Run: ``.venv/bin/python -m bench.dynamics`` (or ``make bench``). Prints, for pan
 call and the ratio to pinocchio's rnea for: pinocchio's full decomposition (what the lab shows), the
 teaching Newton–Euler returning τ and its trace arrays, the same plus the trace as API step records,
 τ only, and the JSON encoding of a full event (orjson, and the stdlib for comparison).
+
+The guard (issue 9): the teaching Newton–Euler with its trace arrays must stay within
+:data:`GUARD_RATIO` × ``pin.rnea`` for :data:`GUARD_ROBOT`; the last line says PASS or FAIL, and the
+exit status is 1 on FAIL.
 """
 
 from __future__ import annotations
 
 import json
+import sys
 import time
 
 import numpy as np
@@ -19,6 +24,11 @@ from app.api.service import State, dynamics, rnea
 from app.dynamics.decomposition import Workspace, decompose
 from app.dynamics.library import builtin_robot
 from app.dynamics.newton_euler import newton_euler
+
+#: The guarded row, robot and ratio.
+GUARD_ROW = "teaching NE, τ + trace arrays"
+GUARD_ROBOT = "panda"
+GUARD_RATIO = 10.0
 
 
 def per_call(fn, min_time: float = 0.3) -> float:
@@ -56,11 +66,12 @@ def bench_robot(rid: str) -> list[tuple[str, float]]:
     trace_event_plain = json.loads(dumps(trace_event))
     rows = [
         ("pin.rnea", per_call(lambda: pin.rnea(model, data, q, qd, qdd))),
-        ("pinocchio decomposition (crba, nle, g, parts)",
-         per_call(lambda: decompose(robot, q, qd, qdd, ws=ws))),
-        ("teaching NE, τ + trace arrays", per_call(lambda: newton_euler(robot, q, qd, qdd))),
-        ("teaching NE, τ + trace as step records",
-         per_call(lambda: newton_euler(robot, q, qd, qdd).steps)),
+        (
+            "pinocchio decomposition (crba, nle, g, parts)",
+            per_call(lambda: decompose(robot, q, qd, qdd, ws=ws)),
+        ),
+        (GUARD_ROW, per_call(lambda: newton_euler(robot, q, qd, qdd))),
+        ("teaching NE, τ + trace as step records", per_call(lambda: newton_euler(robot, q, qd, qdd).steps)),
         ("JSON of a lab event (orjson)", per_call(lambda: dumps(event))),
         ("JSON of a /rnea event (orjson)", per_call(lambda: dumps(trace_event))),
         ("JSON of a /rnea event (stdlib json)", per_call(lambda: json.dumps(trace_event_plain))),
@@ -68,8 +79,9 @@ def bench_robot(rid: str) -> list[tuple[str, float]]:
     return rows
 
 
-def main() -> None:
+def main() -> int:
     print(f"pinocchio {pin.__version__}; µs per call (median of 5 rounds); ratio to pin.rnea")
+    guard: float | None = None
     for rid in ("panda", "puma560"):
         try:
             rows = bench_robot(rid)
@@ -80,7 +92,15 @@ def main() -> None:
         print(f"\n{rid} ({builtin_robot(rid).dof} joints)")
         for name, t in rows:
             print(f"  {name:48s} {t * 1e6:9.2f} µs  {t / base:7.1f}×")
+            if rid == GUARD_ROBOT and name == GUARD_ROW:
+                guard = t / base
+    if guard is None:
+        print(f"\nFAIL: no '{GUARD_ROW}' figure for {GUARD_ROBOT}")
+        return 1
+    verdict = "PASS" if guard <= GUARD_RATIO else "FAIL"
+    print(f"\n{verdict}: {GUARD_ROW} for {GUARD_ROBOT} is {guard:.1f}× pin.rnea (guard ≤ {GUARD_RATIO:g}×)")
+    return 0 if verdict == "PASS" else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -39,7 +39,7 @@ def test_a_missing_coriolis_coupling_term_is_found_at_omegad_of_link_2(capsys):
     """ⁱω_i × θ̇_{i+1}·ⁱe_zi is zero for planar arms; the first spatial arm shows it at ²ω̇_2."""
     code, rep = run(capsys, "newton-euler", FIX / "newton_euler_planted_coupling.py")
     assert code == 1 and not rep["passed"]
-    assert rep["message"].startswith("forward pass, link 2, ²ω̇_2: expected")
+    assert rep["message"].startswith("forward pass, link 2, ²ω̇₂: expected")
     assert rep["where"]["robot"] == "puma560"
     assert rep["where"]["step"] == "forward.omegad.2"
     assert "mode=ne" in rep["stepper"] and "step=forward.omegad.2" in rep["stepper"]
@@ -56,7 +56,7 @@ def test_a_wrong_moment_balance_is_found_in_the_backward_pass(tmp_path, capsys):
     (tmp_path / "ne_cut.py").write_text(planted)
     code, rep = run(capsys, "newton-euler", tmp_path / "ne_cut.py")
     assert code == 1
-    assert rep["message"].startswith("backward pass, i = 0, ⁰n_0: expected")
+    assert rep["message"].startswith("backward pass, i = 0, ⁰n₀: expected")
     assert rep["where"] == {**rep["where"], "robot": "lecture-2link", "pass": "backward", "index": 0}
 
 
@@ -68,7 +68,7 @@ def test_a_wrong_prismatic_step_is_found(tmp_path, capsys):
     code, rep = run(capsys, "forward-step", tmp_path / "step.py")
     assert code == 1
     assert rep["where"]["robot"] == "stanford-arm" and rep["where"]["link"] == 3
-    assert "³v̇_3" in rep["message"]
+    assert "³v̇₃" in rep["message"]
 
 
 def test_inertia_mistakes_get_a_hint(capsys):

@@ -9,8 +9,9 @@ import pytest
 
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
-from app.explain.ne_steps import explain, from_csv, lecture_example_symbols, to_csv, to_json, to_latex
 from app.dynamics.newton_euler import newton_euler
+from app.explain.equations import explain, lecture_example_symbols
+from app.explain.export import from_csv, to_csv, to_json, to_latex
 
 from .conftest import assert_close, random_state
 
@@ -21,13 +22,32 @@ BACKWARD = ["f", "n", "tau"]
 def rpr_robot():
     """A DH robot with a prismatic middle joint (revolute – prismatic – revolute)."""
     I = [[0.02, 0, 0], [0, 0.03, 0], [0, 0, 0.04]]
-    return robot_from_dh({"id": "rpr", "links": [
-        {"joint": "revolute", "d": 0.4, "alpha": -1.5707963267948966, "mass": 3, "com": [0, 0.1, 0],
-         "inertia": I},
-        {"joint": "prismatic", "theta": 0.3, "alpha": 1.5707963267948966, "lower": 0.1, "upper": 0.8,
-         "mass": 2, "com": [0, 0, -0.2], "inertia": I},
-        {"joint": "revolute", "a": 0.3, "mass": 1, "com": [-0.1, 0, 0], "inertia": I},
-    ]})
+    return robot_from_dh(
+        {
+            "id": "rpr",
+            "links": [
+                {
+                    "joint": "revolute",
+                    "d": 0.4,
+                    "alpha": -1.5707963267948966,
+                    "mass": 3,
+                    "com": [0, 0.1, 0],
+                    "inertia": I,
+                },
+                {
+                    "joint": "prismatic",
+                    "theta": 0.3,
+                    "alpha": 1.5707963267948966,
+                    "lower": 0.1,
+                    "upper": 0.8,
+                    "mass": 2,
+                    "com": [0, 0, -0.2],
+                    "inertia": I,
+                },
+                {"joint": "revolute", "a": 0.3, "mass": 1, "com": [-0.1, 0, 0], "inertia": I},
+            ],
+        }
+    )
 
 
 ROBOTS = {
@@ -85,8 +105,9 @@ def test_inputs_reproduce_each_result(case):
             if kind == "omega":
                 out = v[0] @ (v[1] + v[2] * v[3]) if joint == "revolute" else v[0] @ v[1]
             elif kind == "omegad":
-                out = (v[0] @ (v[1] + v[2] * v[5] + X(v[3], v[4] * v[5])) if joint == "revolute"
-                       else v[0] @ v[1])
+                out = (
+                    v[0] @ (v[1] + v[2] * v[5] + X(v[3], v[4] * v[5])) if joint == "revolute" else v[0] @ v[1]
+                )
             elif kind == "vd":
                 if joint == "revolute":
                     R, vd, wd, w, u = v
@@ -112,7 +133,7 @@ def test_inputs_reproduce_each_result(case):
 
 
 def test_arrows_are_drawn_where_the_lecture_puts_them(case):
-    robot, q, *_ , recs = case
+    robot, q, *_, recs = case
     from app.dynamics.chain import frame_poses
 
     T = frame_poses(robot, q)

@@ -16,7 +16,8 @@ from app.dynamics.decomposition import (
 )
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
-from app.dynamics.newton_euler import FORWARD_QUANTITIES, newton_euler, newton_euler_tau
+from app.dynamics.newton_euler import Trace, newton_euler, newton_euler_tau
+from app.notation import BACKWARD, FORWARD
 
 from .conftest import assert_close, random_state
 
@@ -69,8 +70,7 @@ def test_trace_equals_pinocchio_kinematics(robot, seed):
         R_i = data.oMf[fid].rotation
         omega, omegad, vd, vd_c, f_c, n_c = trace.forward[i - 1]
         assert_close(omega, pin.getFrameVelocity(model, data, fid, pin.LOCAL).angular, what=f"ω_{i}")
-        assert_close(omegad, pin.getFrameAcceleration(model, data, fid, pin.LOCAL).angular,
-                     what=f"ω̇_{i}")
+        assert_close(omegad, pin.getFrameAcceleration(model, data, fid, pin.LOCAL).angular, what=f"ω̇_{i}")
         # gravity as base acceleration: pinocchio's data.a excludes it, the lecture's v̇ includes it
         a_cl = pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL).linear
         assert_close(vd, a_cl - R_i.T @ g, what=f"v̇_{i}")
@@ -91,6 +91,25 @@ def test_trace_equals_pinocchio_kinematics(robot, seed):
         assert_close(trace.backward[i, 1], f_i.angular, what=f"n_{i}")
 
 
+def test_trace_is_named_and_its_geometry_is_pinocchios(robot):
+    """A NamedTuple of arrays; ⁱ_{i+1}R and ⁱu_{i+1} are the relative placement of pinocchio's frames."""
+    q, qd, qdd = random_state(robot, 1)
+    trace = newton_euler(robot, q, qd, qdd)
+    assert isinstance(trace, Trace) and isinstance(trace, tuple)
+    assert trace._fields == ("tau", "forward", "backward", "R_i_ip1", "u_next", "prismatic")
+    n = robot.dof
+    assert trace.forward.shape == (n, len(FORWARD), 3) and trace.backward.shape == (n + 1, 2, 3)
+    assert trace.R_i_ip1.shape == (n, 3, 3) and trace.u_next.shape == (n, 3)
+    model = robot.pin_model
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    for i in range(n):
+        X = data.oMf[model.getFrameId(f"frame_{i}")].actInv(data.oMf[model.getFrameId(f"frame_{i + 1}")])
+        assert_close(trace.R_i_ip1[i], X.rotation, what=f"{i}_{i + 1}R")
+        assert_close(trace.u_next[i], X.translation, what=f"{i}u_{i + 1}")
+    assert trace.prismatic.tolist() == [j.type == "prismatic" for j in robot.joints]
+
+
 def test_trace_steps_follow_the_api_structure(robot):
     q, qd, qdd = random_state(robot, 0)
     steps = newton_euler(robot, q, qd, qdd).steps
@@ -98,7 +117,7 @@ def test_trace_steps_follow_the_api_structure(robot):
     assert [s["index"] for s in steps if s["pass"] == "forward"] == list(range(1, n + 1))
     assert [s["index"] for s in steps if s["pass"] == "backward"] == list(range(n - 1, -1, -1))
     for s in steps:
-        keys = FORWARD_QUANTITIES if s["pass"] == "forward" else ("f", "n", "tau")
+        keys = FORWARD if s["pass"] == "forward" else BACKWARD
         assert tuple(s["quantities"]) == keys
     tau = [s["quantities"]["tau"] for s in steps if s["pass"] == "backward"][::-1]
     assert_close(tau, newton_euler(robot, q, qd, qdd).tau, rtol=0)
@@ -109,14 +128,16 @@ def test_trace_steps_follow_the_api_structure(robot):
 
 def lecture_two_link(a1=1.0, a2=1.0, m1=1.0, m2=1.0):
     row = {"joint": "revolute", "alpha": 0.0, "d": 0.0, "inertia": np.zeros((3, 3)).tolist()}
-    return robot_from_dh({
-        "id": "two-link-test",
-        "gravity": [0.0, -9.81, 0.0],
-        "links": [
-            {**row, "a": a1, "mass": m1, "com": [-a1 / 2, 0.0, 0.0]},
-            {**row, "a": a2, "mass": m2, "com": [-a2 / 2, 0.0, 0.0]},
-        ],
-    })
+    return robot_from_dh(
+        {
+            "id": "two-link-test",
+            "gravity": [0.0, -9.81, 0.0],
+            "links": [
+                {**row, "a": a1, "mass": m1, "com": [-a1 / 2, 0.0, 0.0]},
+                {**row, "a": a2, "mass": m2, "com": [-a2 / 2, 0.0, 0.0]},
+            ],
+        }
+    )
 
 
 def closed_form_tau(q, qd, qdd, a1, a2, m1, m2, g=9.81):

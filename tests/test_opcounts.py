@@ -13,10 +13,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from app.dynamics import newton_euler as ne
+from app.dynamics import opcounts
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
-from app.dynamics.newton_euler import newton_euler_tau
+from app.dynamics.newton_euler import newton_euler, newton_euler_tau
 from app.dynamics.opcounts import (
+    NE_COUNTS_PER_JOINT,
     Counted,
     Tally,
     count_lagrange,
@@ -25,6 +28,7 @@ from app.dynamics.opcounts import (
     lagrange_uicker_kahn,
     lecture_lagrange,
     lecture_newton_euler,
+    newton_euler_counts,
     opcount_table,
     spatial_arm,
 )
@@ -33,13 +37,33 @@ RPR = {
     "id": "test-rpr",
     "gravity": [0.0, 0.0, -9.81],
     "links": [
-        {"joint": "revolute", "a": 0.1, "alpha": -math.pi / 2, "d": 0.5, "mass": 3.0,
-         "com": [0.0, 0.1, 0.0], "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]]},
-        {"joint": "prismatic", "alpha": math.pi / 2, "d": 0.2, "theta": math.pi / 2, "lower": 0.0,
-         "upper": 0.8, "mass": 2.0, "com": [0.0, 0.0, -0.25],
-         "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]]},
-        {"joint": "revolute", "a": 0.2, "mass": 1.0, "com": [-0.1, 0.0, 0.0],
-         "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]]},
+        {
+            "joint": "revolute",
+            "a": 0.1,
+            "alpha": -math.pi / 2,
+            "d": 0.5,
+            "mass": 3.0,
+            "com": [0.0, 0.1, 0.0],
+            "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]],
+        },
+        {
+            "joint": "prismatic",
+            "alpha": math.pi / 2,
+            "d": 0.2,
+            "theta": math.pi / 2,
+            "lower": 0.0,
+            "upper": 0.8,
+            "mass": 2.0,
+            "com": [0.0, 0.0, -0.25],
+            "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]],
+        },
+        {
+            "joint": "revolute",
+            "a": 0.2,
+            "mass": 1.0,
+            "com": [-0.1, 0.0, 0.0],
+            "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]],
+        },
     ],
 }
 
@@ -83,12 +107,15 @@ def test_counted_runs_give_the_right_tau(n):
     np.testing.assert_allclose(lagrange_uicker_kahn(robot, q, qd, qdd), la.tau, rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("robot", [
-    pytest.param(lambda: builtin_robot("lecture-2link"), id="lecture-2link"),
-    pytest.param(lambda: robot_from_dh(RPR), id="rpr-prismatic"),
-    pytest.param(lambda: builtin_robot("scara"), id="scara"),
-    pytest.param(lambda: builtin_robot("puma560"), id="puma560"),
-])
+@pytest.mark.parametrize(
+    "robot",
+    [
+        pytest.param(lambda: builtin_robot("lecture-2link"), id="lecture-2link"),
+        pytest.param(lambda: robot_from_dh(RPR), id="rpr-prismatic"),
+        pytest.param(lambda: builtin_robot("scara"), id="scara"),
+        pytest.param(lambda: builtin_robot("puma560"), id="puma560"),
+    ],
+)
 def test_uicker_kahn_lagrange_equals_pinocchio_on_library_robots(robot):
     try:
         robot = robot()
@@ -99,11 +126,74 @@ def test_uicker_kahn_lagrange_equals_pinocchio_on_library_robots(robot):
     for _ in range(3):
         q = rng.uniform(np.maximum(robot.lower, -2), np.minimum(robot.upper, 2))
         qd, qdd = rng.normal(size=(2, robot.dof))
-        np.testing.assert_allclose(lagrange_uicker_kahn(robot, q, qd, qdd),
-                                   pin.rnea(robot.pin_model, data, q, qd, qdd), rtol=1e-10, atol=1e-10)
-        np.testing.assert_allclose(count_newton_euler(robot, q, qd, qdd).tau,
-                                   newton_euler_tau(robot, q, qd, qdd) - robot.armature * qdd,
-                                   rtol=0, atol=1e-12)
+        np.testing.assert_allclose(
+            lagrange_uicker_kahn(robot, q, qd, qdd),
+            pin.rnea(robot.pin_model, data, q, qd, qdd),
+            rtol=1e-10,
+            atol=1e-10,
+        )
+        np.testing.assert_allclose(
+            count_newton_euler(robot, q, qd, qdd).tau,
+            newton_euler_tau(robot, q, qd, qdd) - robot.armature * qdd,
+            rtol=0,
+            atol=1e-12,
+        )
+
+
+# --- the counting contract (opcounts module docstring) ------------------------------------------------
+
+
+def test_the_counted_code_is_the_kernel_itself():
+    """Not a copy: the counted function runs the compiled kernel's own Python code object."""
+    counted = opcounts._counting_kernel()
+    assert counted.__code__ is ne._kernel.py_func.__code__
+    assert counted.__globals__["_cross"] is ne._cross.py_func
+
+
+@pytest.mark.parametrize(
+    "robot",
+    [
+        pytest.param(lambda: spatial_arm(4), id="spatial-4r"),
+        pytest.param(lambda: robot_from_dh(RPR), id="rpr-prismatic"),
+        pytest.param(lambda: builtin_robot("stanford-arm"), id="stanford-arm"),
+        pytest.param(lambda: builtin_robot("puma560"), id="puma560"),
+    ],
+)
+def test_counted_run_and_kernel_agree_and_counts_are_as_stated(robot):
+    try:
+        robot = robot()
+    except KeyError as exc:
+        pytest.skip(f"robot {exc} not in the library")
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        q = rng.uniform(np.maximum(robot.lower, -2), np.minimum(robot.upper, 2))
+        qd, qdd = rng.normal(size=(2, robot.dof))
+        g = rng.normal(size=3) * 5
+        run = count_newton_euler(robot, q, qd, qdd, gravity=g)
+        compiled = newton_euler(robot, q, qd, qdd, gravity=g)
+        for name in ("forward", "backward", "R_i_ip1", "u_next"):
+            np.testing.assert_allclose(
+                getattr(run.trace, name), getattr(compiled, name), rtol=0, atol=1e-12, err_msg=name
+            )
+        np.testing.assert_allclose(run.tau, compiled.tau - robot.armature * qdd, rtol=0, atol=1e-12)
+        stated = newton_euler_counts(robot)
+        assert (run.tally.mul, run.tally.add, run.tally.trig, run.tally.div) == (
+            stated["mul"],
+            stated["add"],
+            stated["trig"],
+            0,
+        )
+
+
+def test_stated_counts_are_exact_functions_of_n():
+    rev = NE_COUNTS_PER_JOINT["revolute"]
+    for n in range(1, 7):
+        run = count_newton_euler(spatial_arm(n), *state(n, n))
+        assert (run.tally.mul, run.tally.add, run.tally.trig) == (
+            rev["mul"] * n,
+            rev["add"] * n,
+            rev["trig"] * n,
+        )
 
 
 def test_counts_are_reproducible_and_value_independent():

@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from app.api import create_app
 from app.api.settings import Settings
 from app.dynamics.library import builtin_robot
-from app.explain.ne_steps import explain
+from app.explain.equations import explain
 from app.dynamics.newton_euler import newton_euler
 from app.viewer.scene import RobotScene
 from app.viewer.stepper_view import QUANTITY_COLOURS, draw_step, label_text

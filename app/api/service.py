@@ -14,7 +14,8 @@ from app.dynamics.limits import MAX_TAU
 from app.dynamics.newton_euler import newton_euler
 from app.dynamics.simulate import forward_dynamics
 from app.dynamics.validate import StateError, check_vector
-from app.explain import ne_steps
+from app.explain import export
+from app.explain.equations import explain, lecture_example_symbols
 
 from .state import State, parse_state
 
@@ -57,11 +58,11 @@ def rnea(robot: Robot, state: State, *, equations: bool = False) -> dict:
     out = {
         "tau": trace.tau,
         "steps": trace.steps,
-        "units": ne_steps.UNITS,
+        "units": export.trace_units(),
         "frames": "dh" if robot.source == "dh" else "urdf-joint-axis",
     }
     if equations:
-        out["equations"] = ne_steps.explain(
+        out["equations"] = explain(
             robot, trace, state.q, state.qd, state.qdd, gravity=state.gravity, f_N=state.f_N, n_N=state.n_N
         )
         tau_pin = pinocchio_tau(robot, state)
@@ -71,7 +72,7 @@ def rnea(robot: Robot, state: State, *, equations: bool = False) -> dict:
             "difference": trace.tau - tau_pin,
             "max_abs_difference": float(np.abs(trace.tau - tau_pin).max()),
         }
-        example = ne_steps.lecture_example_symbols(robot, state.q, state.qd, state.qdd, state.gravity)
+        example = lecture_example_symbols(robot, state.q, state.qd, state.qdd, state.gravity)
         if example is not None:
             out["lecture_example"] = example
     return out
@@ -96,11 +97,11 @@ def rnea_export(robot: Robot, state: State, fmt: str) -> tuple[str, str]:
     """The trace as ``csv``, ``json`` or ``latex`` text; returns (text, media type)."""
     trace = _trace(robot, state)
     if fmt == "csv":
-        return ne_steps.to_csv(trace.steps), "text/csv"
+        return export.to_csv(trace.steps), "text/csv"
     if fmt == "json":
-        return ne_steps.to_json(trace.steps, trace.tau), "application/json"
+        return export.to_json(trace.steps, trace.tau), "application/json"
     if fmt == "latex":
-        return ne_steps.to_latex(trace.steps, robot.name), "application/x-latex"
+        return export.to_latex(trace.steps, robot.name), "application/x-latex"
     raise StateError(f"unknown export format '{fmt}' (csv, json or latex)")
 
 

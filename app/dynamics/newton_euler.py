@@ -23,28 +23,31 @@ where ⁱf_C{i+1}, ⁱn_C{i+1} are link i+1's inertial force and moment rotated 
 ⁱu_C{i+1} = ⁱu_{i+1} + ⁱ_{i+1}R · ⁱ⁺¹u_C{i+1} (the slide's warning: it is *not* a rotated ⁱ⁺¹u_C{i+1}).
 (The slide's moment balance stops at "ⁱu_{i+1} × ⁱ_{i+1}R"; its last factor is ⁱ⁺¹f_{i+1}.)
 
-Units: rad/s, rad/s², m/s², N, N·m. The kernel is compiled with numba: it is the same two loops as
-the lecture, in plain scalar code, so that the trace costs a few microseconds.
+Units: rad/s, rad/s², m/s², N, N·m (the names, symbols and units of every quantity are in
+:mod:`app.notation`, the one notation table). The kernel is compiled with numba: it is the same two
+loops as the lecture, in plain scalar code, so that the trace costs a few microseconds. Its pure-Python
+original (``_kernel.py_func``) is also what :mod:`.opcounts` runs on counting scalars.
+
+>>> from app.dynamics.library import builtin_robot
+>>> trace = newton_euler(builtin_robot("lecture-2link"), [0.3, 0.2], [0.0, 0.0], [0.0, 0.0])
+>>> trace._fields
+('tau', 'forward', 'backward', 'R_i_ip1', 'u_next', 'prismatic')
+>>> trace.tau.round(4).tolist()  # N·m, gravity only
+[18.3623, 4.3045]
+>>> trace.forward.shape, trace.backward.shape, trace.R_i_ip1.shape, trace.u_next.shape
+((2, 6, 3), (3, 2, 3), (2, 3, 3), (2, 3))
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+from typing import NamedTuple
 
 import numba
 import numpy as np
 
-from .chain import Robot
+from app.notation import BACKWARD, FORWARD
 
-#: Names of the forward quantities per link, in the order of the lecture (and of the trace arrays).
-FORWARD_QUANTITIES = ("omega", "omegad", "vd", "vd_c", "f_c", "n_c")
-#: Names of the backward quantities per frame.
-BACKWARD_QUANTITIES = ("f", "n", "tau")
-UNITS = {
-    "omega": "rad/s", "omegad": "rad/s²", "vd": "m/s²", "vd_c": "m/s²", "f_c": "N", "n_c": "N·m",
-    "f": "N", "n": "N·m",
-}
+from .chain import Robot
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
@@ -53,9 +56,10 @@ def _cross(a0, a1, a2, b0, b1, b2):
 
 
 @numba.njit(cache=True, fastmath=False, nogil=True)
-def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, bwd, geo, tau):
-    """Both passes. Writes fwd[i-1] = (ω, ω̇, v̇, v̇_C, f_C, n_C) of link i in {i};
-    bwd[i] = (f_i, n_i) in {i} for i = 0 … n; geo[i] = rows of ⁱ_{i+1}R then ⁱu_{i+1} (in {i})."""
+def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, bwd, R_i_ip1, u_next, tau):
+    """Both passes. Writes fwd[i-1] = (ω, ω̇, v̇, v̇_C, f_C, n_C) of link i in {i} (the order of
+    ``app.notation.FORWARD``); bwd[i] = (f_i, n_i) in {i} for i = 0 … n; R_i_ip1[i] = ⁱ_{i+1}R and
+    u_next[i] = ⁱu_{i+1} (m, in {i}); tau[i] = τ_{i+1}."""
     n = q.shape[0]
     w0 = w1 = w2 = 0.0  # ⁰ω_0
     a0 = a1 = a2 = 0.0  # ⁰ω̇_0
@@ -79,7 +83,7 @@ def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, 
             J[2, 2] = c + e2 * e2 * t
             for r in range(3):
                 for k in range(3):
-                    geo[i, r, k] = J[r, 0] * RF[i, 0, k] + J[r, 1] * RF[i, 1, k] + J[r, 2] * RF[i, 2, k]
+                    R_i_ip1[i, r, k] = J[r, 0] * RF[i, 0, k] + J[r, 1] * RF[i, 1, k] + J[r, 2] * RF[i, 2, k]
             p0, p1, p2 = pF[i, 0], pF[i, 1], pF[i, 2]
             u0 = J[0, 0] * p0 + J[0, 1] * p1 + J[0, 2] * p2
             u1 = J[1, 0] * p0 + J[1, 1] * p1 + J[1, 2] * p2
@@ -100,7 +104,7 @@ def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, 
         else:
             for r in range(3):
                 for k in range(3):
-                    geo[i, r, k] = RF[i, r, k]
+                    R_i_ip1[i, r, k] = RF[i, r, k]
             u0 = pF[i, 0] + q[i] * e0
             u1 = pF[i, 1] + q[i] * e1
             u2 = pF[i, 2] + q[i] * e2
@@ -114,11 +118,11 @@ def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, 
             V0 = v0 + qdd[i] * e0 + y0 + z0 + 2.0 * c0
             V1 = v1 + qdd[i] * e1 + y1 + z1 + 2.0 * c1
             V2 = v2 + qdd[i] * e2 + y2 + z2 + 2.0 * c2
-        geo[i, 3, 0] = u0
-        geo[i, 3, 1] = u1
-        geo[i, 3, 2] = u2
+        u_next[i, 0] = u0
+        u_next[i, 1] = u1
+        u_next[i, 2] = u2
         # rotate into {i+1}: x_{i+1} = (ⁱ_{i+1}R)ᵀ x
-        R = geo[i]
+        R = R_i_ip1[i]
         w0 = R[0, 0] * W0 + R[1, 0] * W1 + R[2, 0] * W2
         w1 = R[0, 1] * W0 + R[1, 1] * W1 + R[2, 1] * W2
         w2 = R[0, 2] * W0 + R[1, 2] * W1 + R[2, 2] * W2
@@ -157,8 +161,8 @@ def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, 
     bwd[n, 0, 0], bwd[n, 0, 1], bwd[n, 0, 2] = f0, f1, f2
     bwd[n, 1, 0], bwd[n, 1, 1], bwd[n, 1, 2] = n0, n1, n2
     for i in range(n - 1, -1, -1):
-        R = geo[i]
-        u0, u1, u2 = geo[i, 3, 0], geo[i, 3, 1], geo[i, 3, 2]
+        R = R_i_ip1[i]
+        u0, u1, u2 = u_next[i, 0], u_next[i, 1], u_next[i, 2]
         fc = fwd[i, 4]
         nc = fwd[i, 5]
         # rotate link i+1's quantities into {i}
@@ -192,44 +196,49 @@ def _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, 
             tau[i] = f0 * e0 + f1 * e1 + f2 * e2
 
 
-@dataclass(frozen=True)
-class Trace:
-    """The result of one Newton–Euler run: τ and every vector of both passes.
+class Trace(NamedTuple):
+    """The result of one Newton–Euler run: τ and every vector of both passes, by name.
 
-    * ``forward[i-1, k]``: quantity ``FORWARD_QUANTITIES[k]`` of link i (i = 1 … n) in frame {i};
+    * ``tau[i]`` = τ_{i+1} (N·m or N), including the armature term if the robot has one;
+    * ``forward[i-1, k]``: quantity ``app.notation.FORWARD[k]`` (ω, ω̇, v̇, v̇_C, f_C, n_C) of link i
+      (i = 1 … n) in frame {i};
     * ``backward[i]``: (ⁱf_i, ⁱn_i) in frame {i} for i = 0 … n (``backward[n]`` is the tool load);
-    * ``R[i]`` = ⁱ_{i+1}R and ``u_next[i]`` = ⁱu_{i+1} (m, in {i}), i = 0 … n-1;
-    * ``tau[i]`` = τ_{i+1} (N·m or N), including the armature term if the robot has one.
+    * ``R_i_ip1[i]`` = ⁱ_{i+1}R (frame {i+1} → {i}) and ``u_next[i]`` = ⁱu_{i+1} (m, in {i}), i = 0 … n-1;
+    * ``prismatic[i]``: joint i+1 is prismatic.
     """
 
     tau: np.ndarray
     forward: np.ndarray
     backward: np.ndarray
-    geometry: np.ndarray
+    R_i_ip1: np.ndarray
+    u_next: np.ndarray
     prismatic: np.ndarray
 
     @property
-    def R(self) -> np.ndarray:
-        return self.geometry[:, :3, :]
-
-    @property
-    def u_next(self) -> np.ndarray:
-        return self.geometry[:, 3, :]
-
-    @cached_property
     def steps(self) -> list[dict]:
-        """The trace as the API's step records (see ARCHITECTURE.md, ``/rnea``)."""
+        """The trace as the API's step records (see ARCHITECTURE.md, ``/rnea``); keys from app.notation."""
         n = self.tau.shape[0]
         fwd, bwd, tau = self.forward.tolist(), self.backward.tolist(), self.tau.tolist()
         kinds = ["prismatic" if p else "revolute" for p in self.prismatic.tolist()]
+        f_key, n_key, tau_key = BACKWARD
         steps = [
-            {"pass": "forward", "index": i, "frame": i, "joint": kinds[i - 1],
-             "quantities": dict(zip(FORWARD_QUANTITIES, fwd[i - 1], strict=True))}
+            {
+                "pass": "forward",
+                "index": i,
+                "frame": i,
+                "joint": kinds[i - 1],
+                "quantities": dict(zip(FORWARD, fwd[i - 1], strict=True)),
+            }
             for i in range(1, n + 1)
         ]
         steps += [
-            {"pass": "backward", "index": i, "frame": i, "joint": kinds[i],
-             "quantities": {"f": bwd[i][0], "n": bwd[i][1], "tau": tau[i]}}
+            {
+                "pass": "backward",
+                "index": i,
+                "frame": i,
+                "joint": kinds[i],
+                "quantities": {f_key: bwd[i][0], n_key: bwd[i][1], tau_key: tau[i]},
+            }
             for i in range(n - 1, -1, -1)
         ]
         return steps
@@ -265,21 +274,35 @@ def newton_euler(
     n = kind.shape[0]
     fwd = np.empty((n, 6, 3))
     bwd = np.empty((n + 1, 2, 3))
-    geo = np.empty((n, 4, 3))
+    R_i_ip1 = np.empty((n, 3, 3))
+    u_next = np.empty((n, 3))
     tau = np.empty(n)
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     _kernel(
-        kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd,
+        kind,
+        axis,
+        RF,
+        pF,
+        mass,
+        u_c,
+        I_c,
+        q,
+        qd,
+        qdd,
         base_acceleration(robot, gravity),
         _ZERO3 if f_N is None else np.asarray(f_N, dtype=float),
         _ZERO3 if n_N is None else np.asarray(n_N, dtype=float),
-        fwd, bwd, geo, tau,
+        fwd,
+        bwd,
+        R_i_ip1,
+        u_next,
+        tau,
     )
     if armature.any():
         tau += armature * qdd
-    return Trace(tau=tau, forward=fwd, backward=bwd, geometry=geo, prismatic=kind == 1)
+    return Trace(tau, fwd, bwd, R_i_ip1, u_next, kind == 1)
 
 
 def newton_euler_tau(robot: Robot, q, qd, qdd, *, gravity=None, f_N=None, n_N=None) -> np.ndarray:

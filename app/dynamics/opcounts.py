@@ -14,9 +14,9 @@ sin and cos are not arithmetic and are counted apart as ``trig``):
 
 * **Newton–Euler** — the very code of the teaching recursion, :func:`.newton_euler._kernel`
   (its pure-Python original behind the numba compilation), executed with :class:`Counted` numbers
-  in place of floats; its τ is checked against the compiled kernel's τ. It is a general
-  implementation (any joint axis, Rodrigues' rotation, no DH shortcuts), so it does more work per
-  link than the optimised recursion the lecture counts — but it is linear in n all the same.
+  in place of floats. It is a general implementation (any joint axis, Rodrigues' rotation, no DH
+  shortcuts), so it does more work per link than the optimised recursion the lecture counts — but it
+  is linear in n all the same. See "The counting contract" below.
 * **Lagrange** — :func:`lagrange_uicker_kahn`, the textbook 4×4-matrix formulation (e.g. Fu,
   Gonzalez, Lee, *Robotics*, 1987, §3.2)::
 
@@ -38,6 +38,27 @@ sin and cos are not arithmetic and are counted apart as ``trig``):
 Counts are exact and value-independent (the code has no data-dependent branches): running twice
 gives the same numbers, the Newton–Euler counts are linear in n (second difference 0), the Lagrange
 counts a polynomial of degree four (fourth difference constant).
+
+The counting contract (Newton–Euler; tested in ``tests/test_opcounts.py``):
+
+* *What runs*: :func:`count_newton_euler` executes the code object of ``newton_euler._kernel.py_func``
+  — not a copy — with ``np`` rebound to :class:`_CountingNumpy` (object arrays; counted ``cos``/``sin``)
+  and ``_cross`` to its Python original. Both passes run, the trace arrays included; the tool load is
+  zero (zero vectors, still counted) and the armature term Ia·q̈ (added outside the kernel) is not.
+* *What is counted*: every scalar ``*`` (mul) and ``+``/``−`` (add) on kernel values, including the
+  Rodrigues rotation J(q)·R_F, the rotations (ⁱ_{i+1}R)ᵀx and ⁱ_{i+1}R·x and the cross products; ``cos``
+  and ``sin`` as ``trig``; no divisions occur. Index arithmetic and stores are not counted.
+* *The numbers*: per joint, independent of the values, :data:`NE_COUNTS_PER_JOINT` — revolute 225 mul,
+  165 add, 2 trig; prismatic 168 mul, 131 add, 0 trig — so an n-joint revolute arm takes 225n
+  multiplications and 165n additions (the lecture's optimised form: 126n − 99 and 106n − 92).
+* *The check*: the counted run's τ and trace equal the compiled kernel's to 1e-12 for random states.
+  A change to the kernel that changes these counts must change :data:`NE_COUNTS_PER_JOINT` too.
+
+>>> lecture_newton_euler(6), lecture_lagrange(6)["mul"]
+({'mul': 657, 'add': 544}, 66394)
+>>> run = count_newton_euler(spatial_arm(2), [0.1, 0.2], [0.3, 0.4], [0.5, 0.6])
+>>> (run.tally.mul, run.tally.add, run.tally.trig) == (2 * 225, 2 * 165, 2 * 2)
+True
 """
 
 from __future__ import annotations
@@ -169,6 +190,26 @@ class _CountingNumpy:
         return getattr(np, name)
 
 
+#: Operations of one joint (one forward and one backward step) of the counted Newton–Euler kernel.
+NE_COUNTS_PER_JOINT: dict[str, dict[str, int]] = {
+    "revolute": {"mul": 225, "add": 165, "trig": 2},
+    "prismatic": {"mul": 168, "add": 131, "trig": 0},
+}
+
+
+def newton_euler_counts(robot: Robot) -> dict[str, int]:
+    """What :func:`count_newton_euler` counts for ``robot``, from :data:`NE_COUNTS_PER_JOINT`.
+
+    >>> newton_euler_counts(spatial_arm(3))
+    {'mul': 675, 'add': 495, 'trig': 6}
+    """
+    out = {"mul": 0, "add": 0, "trig": 0}
+    for j in robot.joints:
+        for k, v in NE_COUNTS_PER_JOINT[j.type].items():
+            out[k] += v
+    return out
+
+
 def _counting_kernel() -> Callable:
     """The teaching kernel's own Python code (``_kernel.py_func``) rebound to :class:`_CountingNumpy`
     and to the pure-Python ``_cross``: the same statements, executed on counted scalars."""
@@ -176,8 +217,7 @@ def _counting_kernel() -> Callable:
     env = dict(kernel.__globals__)
     env["np"] = _CountingNumpy()
     env["_cross"] = _ne._cross.py_func
-    return types.FunctionType(kernel.__code__, env, kernel.__name__, kernel.__defaults__,
-                              kernel.__closure__)
+    return types.FunctionType(kernel.__code__, env, kernel.__name__, kernel.__defaults__, kernel.__closure__)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -186,26 +226,45 @@ def _counting_kernel() -> Callable:
 
 @dataclass(frozen=True)
 class CountedRun:
-    """One counted run: τ (floats, N·m or N) and the operations it took."""
+    """One counted run: τ (floats, N·m or N) and the operations it took; for Newton–Euler also the
+    whole trace as floats (a :class:`~.newton_euler.Trace`, without the armature term)."""
 
     tau: np.ndarray
     tally: Tally
+    trace: _ne.Trace | None = None
 
 
 def count_newton_euler(robot: Robot, q, qd, qdd, *, gravity=None) -> CountedRun:
-    """Run the teaching Newton–Euler kernel on :class:`Counted` scalars (tool load zero)."""
+    """Run the teaching Newton–Euler kernel on :class:`Counted` scalars (tool load zero, no armature;
+    see the counting contract in the module docstring)."""
     t = Tally()
     kind, axis, RF, pF, mass, u_c, I_c, _armature = robot.packed()
     n = robot.dof
-    args = [counted_array(x, t) for x in (axis, RF, pF, mass, u_c, I_c, q, qd, qdd,
-                                          _ne.base_acceleration(robot, gravity), np.zeros(3),
-                                          np.zeros(3))]
+    args = [
+        counted_array(x, t)
+        for x in (
+            axis,
+            RF,
+            pF,
+            mass,
+            u_c,
+            I_c,
+            q,
+            qd,
+            qdd,
+            _ne.base_acceleration(robot, gravity),
+            np.zeros(3),
+            np.zeros(3),
+        )
+    ]
     fwd = np.empty((n, 6, 3), dtype=object)
     bwd = np.empty((n + 1, 2, 3), dtype=object)
-    geo = np.empty((n, 4, 3), dtype=object)
+    R_i_ip1 = np.empty((n, 3, 3), dtype=object)
+    u_next = np.empty((n, 3), dtype=object)
     tau = np.empty(n, dtype=object)
-    _counting_kernel()(kind, *args, fwd, bwd, geo, tau)
-    return CountedRun(values(tau), t)
+    _counting_kernel()(kind, *args, fwd, bwd, R_i_ip1, u_next, tau)
+    trace = _ne.Trace(values(tau), values(fwd), values(bwd), values(R_i_ip1), values(u_next), kind == 1)
+    return CountedRun(trace.tau, t, trace)
 
 
 def pseudo_inertia(mass: float, u_c: np.ndarray, I_c: np.ndarray) -> np.ndarray:
@@ -237,8 +296,7 @@ def _trace_abt(X: np.ndarray, Y: np.ndarray):
     return (X * Y).sum()
 
 
-def lagrange_uicker_kahn(robot: Robot, q, qd, qdd, *, gravity=None, tally: Tally | None = None
-                         ) -> np.ndarray:
+def lagrange_uicker_kahn(robot: Robot, q, qd, qdd, *, gravity=None, tally: Tally | None = None) -> np.ndarray:
     """τ by the 4×4-matrix Lagrange formulation (see the module docstring; frames: standard DH,
     {0} the base frame; q in rad or m, gravity in the root frame in m/s²).
 
@@ -309,8 +367,9 @@ def lagrange_uicker_kahn(robot: Robot, q, qd, qdd, *, gravity=None, tally: Tally
 
     # D_ik, h_ikm, c_i
     tau = np.empty(n, dtype=object if tally is not None else float)
-    U2_all = {(j, k, m): U2(j, k, m)
-              for j in range(1, n + 1) for k in range(1, j + 1) for m in range(1, j + 1)}
+    U2_all = {
+        (j, k, m): U2(j, k, m) for j in range(1, n + 1) for k in range(1, j + 1) for m in range(1, j + 1)
+    }
     for i in range(1, n + 1):
         acc = None
         for k in range(1, n + 1):
@@ -358,8 +417,10 @@ def lecture_newton_euler(n: int) -> dict[str, int]:
 def lecture_lagrange(n: int) -> dict[str, int]:
     """The lecture's count for Lagrange (Uicker–Kahn): 32n⁴ + 86n³ + 171n² + 53n − 128
     multiplications, 25n⁴ + 66n³ + 129n² + 42n − 96 additions."""
-    return {"mul": 32 * n**4 + 86 * n**3 + 171 * n**2 + 53 * n - 128,
-            "add": 25 * n**4 + 66 * n**3 + 129 * n**2 + 42 * n - 96}
+    return {
+        "mul": 32 * n**4 + 86 * n**3 + 171 * n**2 + 53 * n - 128,
+        "add": 25 * n**4 + 66 * n**3 + 129 * n**2 + 42 * n - 96,
+    }
 
 
 def spatial_arm(n: int) -> Robot:
@@ -372,18 +433,25 @@ def spatial_arm(n: int) -> Robot:
     for i in range(n):
         a = 0.3 + 0.02 * (i % 3)
         m = 3.0 - 0.2 * (i % 12)
-        links.append({
-            "joint": "revolute",
-            "a": a,
-            "alpha": math.pi / 2 if i % 2 == 0 else -math.pi / 2,
-            "d": 0.1 + 0.01 * i,
-            "theta": 0.0,
-            "mass": m,
-            "com": [-a / 2, 0.01, 0.02],
-            "inertia": [[0.02 * m, 0.001, -0.0005], [0.001, 0.03 * m, 0.0008], [-0.0005, 0.0008, 0.025 * m]],
-        })
-    return robot_from_dh({"id": f"spatial-{n}r", "name": f"Spatial {n}R arm", "links": links,
-                          "gravity": [0.0, 0.0, -9.81]})
+        links.append(
+            {
+                "joint": "revolute",
+                "a": a,
+                "alpha": math.pi / 2 if i % 2 == 0 else -math.pi / 2,
+                "d": 0.1 + 0.01 * i,
+                "theta": 0.0,
+                "mass": m,
+                "com": [-a / 2, 0.01, 0.02],
+                "inertia": [
+                    [0.02 * m, 0.001, -0.0005],
+                    [0.001, 0.03 * m, 0.0008],
+                    [-0.0005, 0.0008, 0.025 * m],
+                ],
+            }
+        )
+    return robot_from_dh(
+        {"id": f"spatial-{n}r", "name": f"Spatial {n}R arm", "links": links, "gravity": [0.0, 0.0, -9.81]}
+    )
 
 
 def _best_time(fn: Callable[[], object], repeat: int) -> float:

@@ -6,8 +6,7 @@
 * :mod:`.exercises` and :mod:`.generators` make seeded exercise instances and check answers on the
   server, :mod:`.units` parses numbers with units,
 * :mod:`.widgets` computes what the interactive figures show,
-* :mod:`.check_runner` runs a student's programming exercise in a subprocess (see :mod:`app.check`).
+* the programming-exercise checker and its subprocess runner are :mod:`app.check`.
 
-This package is kept light to import (no :mod:`app.dynamics` at import time), so that the subprocess
-runner starts fast.
+This package is kept light to import (no :mod:`app.dynamics` at import time).
 """

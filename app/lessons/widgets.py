@@ -95,7 +95,7 @@ def geometry(q, robot_id: str = "lecture-2link") -> dict:
     T = frame_poses(robot, q)
     links = []
     for i in range(1, n + 1):
-        R, u = tr.R[i - 1], tr.u_next[i - 1]
+        R, u = tr.R_i_ip1[i - 1], tr.u_next[i - 1]
         u_c = robot.links[i - 1].u_c
         u_c_prev = u + R @ u_c
         links.append(

@@ -1,4 +1,5 @@
-"""Runs a student's function in its own process (started by :mod:`app.check`); stdlib + numpy only.
+"""Runs a student's function in its own process (started by :func:`app.check.report.run_student`);
+stdlib + numpy only (it runs as a script, with `python -I`, and imports nothing of the app).
 
 Protocol: one JSON object on stdin ``{"file": path, "function": name, "calls": [{kwargs}, …]}``; one JSON
 object on stdout ``{"ok": true, "results": [value | {"__error__": text}, …]}`` or
