@@ -6,6 +6,8 @@
 // `data-i18n-aria-label`; `apply()` fills them. A "robodyn:lang" event tells dynamic parts to
 // re-render after `setLang()`.
 
+import { pageParam } from "./url.js";
+
 export const LANGS = ["de", "en"];
 const STORAGE_KEY = "robodyn.lang";
 
@@ -21,7 +23,7 @@ function storedLang() {
 }
 
 export function detectLang(search = location.search) {
-  const fromUrl = new URLSearchParams(search).get("lang");
+  const fromUrl = pageParam("lang", search);
   if (LANGS.includes(fromUrl)) return fromUrl;
   const stored = storedLang();
   if (LANGS.includes(stored)) return stored;

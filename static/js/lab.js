@@ -7,9 +7,11 @@
 import { api, ApiError, findUserRobot, ensureRobot } from "./api.js";
 import { initI18n, t, getLang, bindLangButtons, apply as applyI18n, translateDetail } from "./i18n.js";
 import { jointString } from "./joints.js";
-import { loadParts } from "./parts.js";
+import { loadNotation } from "./notation.js";
 import { parseNumber } from "./format.js";
-import { parseQuery, toQuery, stateMessage, ranges, clamp, ALL_PARTS } from "./lab/state.js";
+import { defaultState, stateMessage, ranges, clamp } from "./lab/state.js";
+import { LabUrl, parseState, WRITE_DELAY_MS } from "./url.js";
+import { createModes } from "./lab/modes.js";
 import { LabSocket } from "./lab/socket.js";
 import { JointControls, KINDS } from "./lab/controls.js";
 import { NumbersPanel } from "./lab/numbers.js";
@@ -27,7 +29,9 @@ const lab = {
   socket: null,
   controls: null,
   numbers: null,
-  partsDef: null,
+  notation: null, // js/notation.js
+  url: new LabUrl(), // every URL key (js/url.js)
+  modes: null, // js/lab/modes.js
   serverError: null, // {seq, detail}
   inputErrors: new Map(), // "kind:i" → text
 };
@@ -37,7 +41,7 @@ window.__robodyn = { session: null, lastSeq: null, lastRender: null, sentSeq: nu
 
 function robotIdFromPath() {
   const m = location.pathname.match(/\/lab\/([^/]+)\/?$/);
-  return m ? decodeURIComponent(m[1]) : new URLSearchParams(location.search).get("robot");
+  return m ? decodeURIComponent(m[1]) : lab.url.robot;
 }
 
 // ---- messages -------------------------------------------------------------------------------------
@@ -112,6 +116,7 @@ function setConn(status) {
   }[status];
   el.querySelector(".txt").dataset.i18n = key;
   el.querySelector(".txt").textContent = t(key);
+  lab.modes?.connectionChanged(status);
 }
 
 // ---- sending and rendering ------------------------------------------------------------------------
@@ -126,111 +131,53 @@ function send() {
   window.__robodyn.lastSent = msg;
   lab.socket.send(msg);
   scheduleUrl();
-  for (const cb of stateListeners) cb(lab.state);
+  lab.modes?.stateChanged(lab.state);
 }
 
-// ---- modes (Newton–Euler stepper, simulation, Lagrange): modules in static/js/modes/ ---------------
-// A mode module exports `activate(api, panel)` and optionally `deactivate()`; `api` is labApi below.
-const modeHandlers = new Map(); // message type → [callback]
-const stateListeners = new Set();
-const modeModules = new Map();
-let currentMode = "live";
-
-export const labApi = {
-  get robot() { return lab.robot; },
-  get state() { return lab.state; },
-  get session() { return lab.session; },
-  get partsDef() { return lab.partsDef; },
-  get mode() { return currentMode; },
-  /** Send a mode message (its seq is taken from the page's counter). Returns the seq. */
-  send(msg) {
-    lab.seq += 1;
-    lab.socket?.send({ ...msg, seq: lab.seq });
-    return lab.seq;
-  },
-  /** The current state as the fields of a `state` message (q, qd, qdd, gravity_on, …). */
-  stateFields() {
-    const { type, seq, ...fields } = stateMessage(lab.state, 0);
-    return fields;
-  },
-  on(type, cb) {
-    if (!modeHandlers.has(type)) modeHandlers.set(type, []);
-    modeHandlers.get(type).push(cb);
-    return () => modeHandlers.set(type, modeHandlers.get(type).filter((f) => f !== cb));
-  },
-  onStateChange(cb) {
-    stateListeners.add(cb);
-    return () => stateListeners.delete(cb);
-  },
-  /** Show joint values from a mode (e.g. the simulation moving the robot) without sending a state. */
-  showJoints(q, qd) {
-    lab.state.q = [...q];
-    if (qd) lab.state.qd = [...qd];
-    lab.controls?.sync();
-    scheduleUrl();
-  },
-  /** Change the state (e.g. a mode's preset): sliders follow and the new state is sent. */
-  setState(partial) {
-    Object.assign(lab.state, partial);
-    lab.controls?.sync();
-    syncModelToggles();
-    send();
-  },
-  setMode: (m) => setMode(m),
-  t,
-  toast,
-};
-window.robodynLab = labApi;
-
-async function setMode(mode) {
-  const known = ["live", ...[...document.querySelectorAll("[data-mode-panel]")].map((e) => e.dataset.modePanel)];
-  if (!known.includes(mode)) mode = "live";
-  if (currentMode !== "live" && currentMode !== mode) {
-    try {
-      modeModules.get(currentMode)?.deactivate?.();
-    } catch (exc) {
-      console.error(exc);
-    }
-  }
-  currentMode = mode;
-  for (const b of document.querySelectorAll("#mode-tabs [data-mode]")) {
-    b.setAttribute("aria-selected", String(b.dataset.mode === mode));
-  }
-  for (const p of document.querySelectorAll("[data-mode-panel]")) p.hidden = p.dataset.modePanel !== mode;
-  $("#numbers").hidden = mode !== "live";
-  const params = new URLSearchParams(location.search);
-  if (mode === "live") params.delete("mode");
-  else params.set("mode", mode);
-  if (mode !== "ne") params.delete("step");
-  history.replaceState(null, "", location.pathname + (params.size ? "?" + params.toString() : "") + location.hash);
-  if (mode === "live") {
-    send();
-    return;
-  }
-  const panel = document.querySelector(`[data-mode-panel="${mode}"]`);
-  try {
-    if (!modeModules.has(mode)) {
-      panel.textContent = t("lab.mode.loading");
-      modeModules.set(mode, await import(`/static/js/modes/${mode}.js`));
-      panel.textContent = "";
-    }
-    await modeModules.get(mode).activate(labApi, panel);
-  } catch (exc) {
-    console.error(exc);
-    panel.textContent = t("lab.mode.failed", { detail: String(exc.message || exc) });
-  }
-}
-
-function bindModeTabs() {
-  for (const b of document.querySelectorAll("#mode-tabs [data-mode]")) {
-    b.addEventListener("click", () => setMode(b.dataset.mode));
-  }
+// ---- modes (Newton–Euler stepper, simulation, Lagrange): js/lab/modes.js, contract in static/README.md
+function createLabModes() {
+  return createModes({
+    robot: () => lab.robot,
+    state: () => lab.state,
+    session: () => lab.session,
+    notation: lab.notation,
+    connection: () => $("#conn").dataset.state,
+    sendMode(msg) {
+      lab.seq += 1;
+      lab.socket?.send({ ...msg, seq: lab.seq });
+      return lab.seq;
+    },
+    stateFields() {
+      const { type, seq, ...fields } = stateMessage(lab.state, 0);
+      return fields;
+    },
+    showJoints(q, qd) {
+      lab.state.q = [...q];
+      if (qd) lab.state.qd = [...qd];
+      lab.controls?.sync();
+      scheduleUrl();
+    },
+    setState(partial) {
+      Object.assign(lab.state, partial);
+      lab.controls?.sync();
+      syncModelToggles();
+      send();
+    },
+    toast,
+    url: lab.url,
+    writeUrl,
+    link: () => {
+      writeUrl();
+      return location.pathname + location.search;
+    },
+    onLive: () => send(),
+  });
 }
 
 function onMessage(msg) {
   if (msg.type !== "dynamics" && (msg.type !== "error" || msg.seq === null || !lab.sentAt.has(msg.seq))) {
     // messages of a mode (stepper, sim, sim_frame, their errors) go to that mode's handlers
-    for (const cb of modeHandlers.get(msg.type) || []) cb(msg);
+    lab.modes.dispatch(msg);
     if (msg.type !== "error" || msg.seq !== null) return;
   }
   if (typeof msg.seq === "number" && msg.seq < lab.newestSeq) return; // an older answer: skip it
@@ -258,15 +205,13 @@ function onMessage(msg) {
 
 let urlTimer = null;
 function scheduleUrl() {
-  // replaceState at slider rate would be throttled by the browser; 150 ms after the last change is enough
   clearTimeout(urlTimer);
-  urlTimer = setTimeout(writeUrl, 150);
+  urlTimer = setTimeout(writeUrl, WRITE_DELAY_MS);
 }
 
 function writeUrl() {
   clearTimeout(urlTimer);
-  const path = `/lab/${encodeURIComponent(lab.robotId)}`;
-  history.replaceState(null, "", path + toQuery(lab.state, getLang(), location.search) + location.hash);
+  if (lab.state) lab.url.write(`/lab/${encodeURIComponent(lab.robotId)}`, lab.state, getLang());
 }
 
 // ---- sessions -------------------------------------------------------------------------------------
@@ -301,8 +246,7 @@ function viewerUrl(path) {
   // different site gets its own renderer process, so WebGL drawing never blocks this page's sliders
   // and numbers (software GL took ~400 ms a frame on the same thread, see bench/latency.py).
   const alt = { "127.0.0.1": "localhost", localhost: "127.0.0.1" }[location.hostname];
-  const params = new URLSearchParams(location.search);
-  if (!alt || params.get("viewer") === "same-origin") return path;
+  if (!alt || lab.url.viewer === "same-origin") return path;
   return `${location.protocol}//${alt}${location.port ? ":" + location.port : ""}${path}`;
 }
 
@@ -456,10 +400,11 @@ function relabelToolLegend() {
 function buildPartChecks() {
   const box = $("#part-checks");
   box.replaceChildren();
-  for (const part of ALL_PARTS) {
+  const order = lab.notation.PART_ORDER;
+  for (const part of order) {
     const label = document.createElement("label");
     label.className = "part-check";
-    label.style.setProperty("--part", lab.partsDef.colors[part]);
+    label.style.setProperty("--part", lab.notation.COLOURS[part]);
     const input = document.createElement("input");
     input.type = "checkbox";
     input.dataset.partToggle = part;
@@ -471,7 +416,7 @@ function buildPartChecks() {
     text.textContent = t(`part.${part}`);
     label.append(input, sw, text);
     input.addEventListener("change", () => {
-      lab.state.parts = ALL_PARTS.filter((p) => box.querySelector(`[data-part-toggle="${p}"]`).checked);
+      lab.state.parts = order.filter((p) => box.querySelector(`[data-part-toggle="${p}"]`).checked);
       if (lab.numbers.last) lab.numbers.update(lab.numbers.last, lab.state.parts);
       renderLegend();
       send();
@@ -497,9 +442,9 @@ function renderLegend() {
     ...lab.state.parts.map((p) => {
       const s = document.createElement("span");
       s.className = "legend-item";
-      s.style.setProperty("--part", lab.partsDef.colors[p]);
+      s.style.setProperty("--part", lab.notation.COLOURS[p]);
       s.innerHTML = `<span class="swatch"></span>`;
-      s.append(document.createTextNode(lab.partsDef.labels?.[getLang()]?.[p] ?? t(`part.${p}`)));
+      s.append(document.createTextNode(lab.notation.partLabel(p, getLang())));
       return s;
     }),
   );
@@ -565,8 +510,10 @@ function bindCopyLink() {
 
 // ---- start ----------------------------------------------------------------------------------------
 async function main() {
-  const [, partsDef] = await Promise.all([initI18n(), loadParts()]);
-  lab.partsDef = partsDef;
+  const [, notation] = await Promise.all([initI18n(), loadNotation()]);
+  lab.notation = notation;
+  lab.modes = createLabModes();
+  window.robodynLab = lab.modes.api;
   bindLangButtons();
   bindCopyLink();
   const requested = robotIdFromPath();
@@ -590,7 +537,7 @@ async function main() {
   }
   lab.robot = robot;
 
-  const { state, problems } = parseQuery(location.search, robot);
+  const { state, problems } = parseState(location.search, robot, defaultState(robot, notation), notation.PART_ORDER);
   lab.state = state;
   lab.linkProblems = problems;
   showLinkProblems(problems);
@@ -599,9 +546,9 @@ async function main() {
   lab.numbers = new NumbersPanel(
     { table: $("#tau-table"), bars: $("#bars"), heat: $("#heat"), heatLegend: $("#heat-legend") },
     robot,
-    partsDef,
+    notation,
   );
-  lab.controls = new JointControls($("#joints"), robot, lab.state, {
+  lab.controls = new JointControls($("#joints"), robot, lab.state, notation, {
     onChange: () => send(),
     onInvalid: (kind, i, text) => {
       const field = `${t("lab.joint", { i: i + 1 })}, ${t(`lab.kind.${kind}`)}`;
@@ -620,9 +567,9 @@ async function main() {
   lab.socket.connect();
   send();
   writeUrl();
-  bindModeTabs();
-  if (new URLSearchParams(location.search).get("embed") === "1") document.body.classList.add("embed");
-  setMode(new URLSearchParams(location.search).get("mode") || "live");
+  lab.modes.bindTabs();
+  if (lab.url.embed === "1") document.body.classList.add("embed");
+  lab.modes.setMode(lab.url.mode);
   $("#lab").setAttribute("aria-busy", "false");
   window.addEventListener("pagehide", (ev) => {
     if (!ev.persisted) endSession();

@@ -20,10 +20,3 @@ export function texSpan(source, opts = {}) {
   span.className = "tex";
   return tex(span, source, opts);
 }
-
-/** The lecture's symbol for a joint quantity: kind q|qd|qdd, joint index i (0-based). */
-export function jointTex(kind, i, lang) {
-  const q = lang === "de" ? "\\theta" : "q";
-  const sym = { q, qd: `\\dot{${q}}`, qdd: `\\ddot{${q}}` }[kind];
-  return `${sym}_{${i + 1}}`;
-}

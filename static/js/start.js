@@ -4,21 +4,26 @@
 import { api, ApiError, addUserRobot, ensureRobot, loadUserRobots, removeUserRobot } from "./api.js";
 import { initI18n, t, getLang, bindLangButtons, apply as applyI18n } from "./i18n.js";
 import { jointIcon, jointString } from "./joints.js";
-import { loadParts, partTex } from "./parts.js";
+import { loadNotation } from "./notation.js";
+import { followLang } from "./url.js";
 import { tex } from "./math.js";
 import { parseNumber } from "./format.js";
 
 const $ = (sel) => document.querySelector(sel);
 
-const page = { robots: [], details: {}, lessons: null, mine: [], reposted: new Set(), parts: null };
+const page = { robots: [], details: {}, lessons: null, mine: [], reposted: new Set(), notation: null };
 
 // ---- hero equation: each part in its colour -----------------------------------------------------
 function renderEquation() {
-  const lang = getLang();
-  const c = page.parts?.colors ?? {};
-  const term = (part) => `\\textcolor{${c[part] ?? "#222"}}{${partTex(part, lang)}}`;
+  const N = page.notation;
+  const plain = "τ = M(θ)θ̈ + n(θ,θ̇) + g(θ) + Rθ̇";
+  if (!N) {
+    $("#equation").textContent = plain; // notation.json did not load: the formula without colours
+    return;
+  }
+  const term = (part) => `\\textcolor{${N.COLOURS[part]}}{${N.partTex(part)}}`;
   const src = `${term("total")} = ${term("inertial")} + ${term("coriolis")} + ${term("gravity")} + ${term("friction")}`;
-  tex($("#equation"), src, { display: true, fallback: "τ = M(θ)θ̈ + n(θ,θ̇) + g(θ) + Rθ̇" });
+  tex($("#equation"), src, { display: true, fallback: plain });
 }
 
 // ---- robot cards ------------------------------------------------------------------------------
@@ -327,18 +332,14 @@ function bindAddForm() {
 
 // ---- start --------------------------------------------------------------------------------------
 async function main() {
-  const [, parts] = await Promise.all([initI18n(), loadParts().catch(() => null)]);
-  page.parts = parts;
+  const [, notation] = await Promise.all([initI18n(), loadNotation().catch(() => null)]);
+  page.notation = notation;
   bindLangButtons();
   renderEquation();
   loadExample({ ...LECTURE_EXAMPLE, name: t("add.dh.name_default") });
   bindAddForm();
   window.addEventListener("robodyn:lang", () => {
-    const params = new URLSearchParams(location.search);
-    if (params.has("lang")) {
-      params.set("lang", getLang());
-      history.replaceState(null, "", `${location.pathname}?${params}`);
-    }
+    followLang(getLang());
     renderEquation();
     renderRobots();
     renderMine();

@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
-PARTS = ("total", "inertial", "coriolis", "gravity", "friction", "tool")
-API_KEY = {
-    "total": "tau",
-    "inertial": "inertial",
-    "coriolis": "coriolis",
-    "gravity": "gravity",
-    "friction": "friction",
-    "tool": "tool",
-}
+# the torque parts in display order and their key in a `dynamics` message, from the notation table
+_NOTATION = json.loads((Path(__file__).resolve().parents[2] / "static" / "notation.json").read_text("utf-8"))
+PARTS = tuple(p["key"] for p in sorted(_NOTATION["parts"], key=lambda p: p["order"]))
+API_KEY = {p["key"]: p["message_key"] for p in _NOTATION["parts"]}
 
 READ_NUMBERS = """() => {
   const out = {};

@@ -195,6 +195,12 @@ def test_language_switch_in_the_lab(page):
     open_lab(page, "/lab/lecture-2link?lang=en")
     assert page.locator(".joint-title").first.inner_text() == "Joint 1"
     assert page.locator("#numbers-title").inner_text() == "Joint torques and forces"
+    # the lecture's joint variable θ in English too (static/notation.json joint_variable); API names stay q
+    assert page.locator("#mm-title").inner_text() == "Mass matrix M(θ)"
+    assert page.locator(".kind-q .sym").first.inner_text().startswith("θ")
+    # KaTeX's \dot{\theta}_{1}: the letter, the dot, the index
+    assert page.locator(".kind-qd .sym").first.inner_text().split()[:3] == ["θ", "˙", "1"]
+    assert "Rθ̇" in page.locator("label:has(#friction-on)").inner_text()
     page.click('[data-lang-button="de"]')
     page.wait_for_function("() => document.documentElement.lang === 'de'")
     assert page.locator(".joint-title").first.inner_text() == "Gelenk 1"

@@ -1,14 +1,14 @@
-// The joint sliders: per joint three rows q, q̇, q̈, each a range slider (SI values) and a text
-// field (display units: degrees or radians for revolute joints, metres for prismatic ones).
+// The joint sliders: per joint three rows θ, θ̇, θ̈ (q, qd, qdd in code), each a range slider (SI
+// values) and a text field (display units: degrees or radians for revolute joints, metres for prismatic ones).
 //
 // Sliders carry the test hooks `data-kind="q|qd|qdd" data-joint="i"` and hold SI values, so a test
 // can set them without knowing the unit switch. A typed value is kept exactly, even outside the
 // slider's range (the server then explains what is wrong); the slider only shows it clamped.
 
 import { fieldValue, parseNumber } from "../format.js";
-import { jointSymbol } from "../joints.js";
-import { jointTex, tex } from "../math.js";
-import { t, getLang } from "../i18n.js";
+import { jointPlain, jointSymbol, jointTex } from "../joints.js";
+import { tex } from "../math.js";
+import { t } from "../i18n.js";
 import { ranges } from "./state.js";
 
 export const KINDS = ["q", "qd", "qdd"];
@@ -27,11 +27,13 @@ export class JointControls {
    * @param root   container element
    * @param robot  the session's robot record
    * @param state  the lab state (mutated in place)
+   * @param notation the notation table (js/notation.js), for the joint variable's symbol
    * @param onChange(kind, i)            called after a valid change
    * @param onInvalid(kind, i, text|null) called for text that is not a number (null: valid again)
    */
-  constructor(root, robot, state, { onChange, onInvalid }) {
+  constructor(root, robot, state, notation, { onChange, onInvalid }) {
     this.root = root;
+    this.notation = notation;
     this.robot = robot;
     this.state = state;
     this.onChange = onChange;
@@ -123,13 +125,12 @@ export class JointControls {
   }
 
   relabel() {
-    const lang = getLang();
     this.robot.joints.forEach((joint, i) => {
       const block = this.root.children[i];
       block.querySelector(".joint-title").textContent = t("lab.joint", { i: i + 1 });
       for (const kind of KINDS) {
         const { label, slider, field } = this.rows[i][kind];
-        tex(label, jointTex(kind, i, lang), { fallback: `${kind}${i + 1}` });
+        tex(label, jointTex(this.notation, kind, i), { fallback: jointPlain(this.notation, kind, i) });
         const name = `${t("lab.joint", { i: i + 1 })}, ${t(`lab.kind.${kind}`)}`;
         slider.setAttribute("aria-label", name);
         field.setAttribute("aria-label", name);

@@ -8,7 +8,6 @@
 
 import { fmt } from "../format.js";
 import { jointSymbol } from "../joints.js";
-import { partTex, MESSAGE_KEY } from "../parts.js";
 import { tex } from "../math.js";
 import { t, getLang } from "../i18n.js";
 
@@ -17,11 +16,12 @@ export function unitOf(joint) {
 }
 
 export class NumbersPanel {
-  constructor({ table, bars, heat, heatLegend }, robot, partsDef) {
+  /** `notation`: the notation table (js/notation.js): part order, colours, TeX, labels. */
+  constructor({ table, bars, heat, heatLegend }, robot, notation) {
     this.els = { table, bars, heat, heatLegend };
     this.robot = robot;
-    this.partsDef = partsDef;
-    this.order = partsDef.order; // total, inertial, coriolis, gravity, friction, tool
+    this.notation = notation;
+    this.order = notation.PART_ORDER; // total, inertial, coriolis, gravity, friction, tool
     this.drawn = [];
     this.last = null;
     this.buildTable();
@@ -42,7 +42,7 @@ export class NumbersPanel {
   }
 
   color(part) {
-    return this.partsDef.colors[part];
+    return this.notation.COLOURS[part];
   }
 
   // ---- table -------------------------------------------------------------------------------------
@@ -140,8 +140,8 @@ export class NumbersPanel {
     for (const part of this.order) {
       const th = this.headCells[part];
       th.querySelector(".label").textContent = t(`part.short.${part}`);
-      tex(th.querySelector(".part-tex"), partTex(part, lang));
-      th.title = `${t(`part.${part}`)}: ${this.partsDef.labels?.[lang]?.[part] ?? part}`;
+      tex(th.querySelector(".part-tex"), this.notation.partTex(part));
+      th.title = `${t(`part.${part}`)}: ${this.notation.partLabel(part, lang)}`;
     }
     if (this.last) this.update(this.last, this.drawn);
   }
@@ -151,7 +151,7 @@ export class NumbersPanel {
     this.last = msg;
     this.drawn = drawnParts;
     for (const part of this.order) {
-      const values = msg[MESSAGE_KEY[part]] || [];
+      const values = msg[this.notation.MESSAGE_KEY[part]] || [];
       const cells = this.cells[part];
       for (let i = 0; i < cells.length; i++) {
         const v = values[i];
@@ -202,7 +202,7 @@ export class NumbersPanel {
     const plotH = H - mt - mb;
     const y0 = mt + plotH / 2;
     let maxAbs = 0;
-    for (const p of parts) for (const v of msg[MESSAGE_KEY[p]] || []) maxAbs = Math.max(maxAbs, Math.abs(v));
+    for (const p of parts) for (const v of msg[this.notation.MESSAGE_KEY[p]] || []) maxAbs = Math.max(maxAbs, Math.abs(v));
     const scale = niceCeil(maxAbs);
     const y = (v) => y0 - (v / scale) * (plotH / 2);
     const out = [];
@@ -219,7 +219,7 @@ export class NumbersPanel {
       const gx = ml + i * gw + (gw - bw * k) / 2;
       if (i > 0) out.push(`<line class="sep" x1="${ml + i * gw}" x2="${ml + i * gw}" y1="${mt}" y2="${mt + plotH}"/>`);
       parts.forEach((p, b) => {
-        const v = (msg[MESSAGE_KEY[p]] || [])[i] ?? 0;
+        const v = (msg[this.notation.MESSAGE_KEY[p]] || [])[i] ?? 0;
         const yv = y(v);
         const top = Math.min(yv, y0);
         const h = Math.max(Math.abs(yv - y0), 0.75);

@@ -1,12 +1,6 @@
-// The lab's state and its deep link (docs/LAB_PROTOCOL.md, "Pages"):
-//   ?q=0.1,0.2&qd=0,0&qdd=0,0&g=1&fr=1&fN=0,0,0&nN=0,0,0
-//    &parts=total,inertial,coriolis,gravity,friction&units=deg&lang=de
-// q, qd, qdd in SI (rad, m, rad/s, …). Missing keys take defaults: the robot's first pose, zero
-// velocities and accelerations, gravity and friction on, all parts. Values are kept exactly as
-// parsed (no rounding), so a link reproduces its numbers bit for bit.
-
-export const ALL_PARTS = ["total", "inertial", "coriolis", "gravity", "friction", "tool"];
-export const DEFAULT_PARTS = ["total", "inertial", "coriolis", "gravity", "friction"];
+// The lab's state: defaults, slider ranges, the `state` message. Its deep link (reading and writing
+// the URL) is js/url.js. q, qd, qdd in SI (rad, m, rad/s, …); the torque parts drawn by default come
+// from the notation table (static/notation.json `default_parts`).
 
 /** Finite slider ranges per joint (SI): q from the limits, q̇ and q̈ teaching defaults. */
 export function ranges(joint) {
@@ -32,7 +26,8 @@ export function firstPose(robot) {
   return robot.joints.map((j, i) => clamp(first ? first[i] : 0, ranges(j).q));
 }
 
-export function defaultState(robot) {
+/** The state before a link or the user changed anything; `notation` from js/notation.js. */
+export function defaultState(robot, notation) {
   const n = robot.dof;
   return {
     q: firstPose(robot),
@@ -42,81 +37,11 @@ export function defaultState(robot) {
     friction_on: true,
     fN: [0, 0, 0],
     nN: [0, 0, 0],
-    parts: DEFAULT_PARTS.slice(),
+    parts: notation.DEFAULT_PARTS.slice(),
     frames: false,
     vectors: false,
     units: "deg",
   };
-}
-
-function parseList(text) {
-  return text.split(",").map((s) => (s.trim() === "" ? NaN : Number(s)));
-}
-
-/**
- * Read the state from a query string. Returns {state, problems}; each problem is
- * {key: i18n key, params} for a value that could not be used (the default is kept).
- */
-export function parseQuery(search, robot) {
-  const params = new URLSearchParams(search);
-  const state = defaultState(robot);
-  const problems = [];
-  const vector = (key, n, target = key) => {
-    if (!params.has(key)) return;
-    const vals = parseList(params.get(key));
-    const bad = vals.findIndex((v) => !Number.isFinite(v));
-    if (vals.length !== n) {
-      problems.push({ key: "error.link_length", params: { key, got: vals.length, n } });
-    } else if (bad >= 0) {
-      problems.push({ key: "error.link_number", params: { key, value: params.get(key).split(",")[bad] } });
-    } else {
-      state[target] = vals;
-    }
-  };
-  vector("q", robot.dof);
-  vector("qd", robot.dof);
-  vector("qdd", robot.dof);
-  vector("fN", 3);
-  vector("nN", 3);
-  if (params.has("g")) state.gravity_on = params.get("g") !== "0";
-  if (params.has("fr")) state.friction_on = params.get("fr") !== "0";
-  if (params.has("parts")) {
-    const names = params.get("parts").split(",").map((s) => s.trim()).filter(Boolean);
-    for (const name of names) {
-      if (!ALL_PARTS.includes(name)) problems.push({ key: "error.link_part", params: { value: name } });
-    }
-    state.parts = ALL_PARTS.filter((p) => names.includes(p));
-  }
-  if (params.get("units") === "rad" || params.get("units") === "deg") state.units = params.get("units");
-  return { state, problems };
-}
-
-const num = (v) => String(v); // shortest round-trip representation of a double
-
-export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units", "lang"];
-
-/**
- * The query string for `state` (all keys, so a copied link is complete). Keys of other lab modes
- * in `keep` (e.g. mode=ne&step=… of the Newton–Euler stepper) are carried along unchanged.
- */
-export function toQuery(state, lang, keep = "") {
-  const p = [
-    ["q", state.q.map(num).join(",")],
-    ["qd", state.qd.map(num).join(",")],
-    ["qdd", state.qdd.map(num).join(",")],
-    ["g", state.gravity_on ? "1" : "0"],
-    ["fr", state.friction_on ? "1" : "0"],
-    ["fN", state.fN.map(num).join(",")],
-    ["nN", state.nN.map(num).join(",")],
-    ["parts", state.parts.join(",")],
-    ["units", state.units],
-    ["lang", lang],
-  ];
-  const other = new URLSearchParams(keep);
-  for (const key of STATE_KEYS) other.delete(key);
-  for (const [k, v] of other) p.push([k, v]);
-  // commas stay readable (URLSearchParams would write %2C)
-  return "?" + p.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v).replace(/%2C/g, ",")}`).join("&");
 }
 
 /** The lab websocket's `state` message (LAB_PROTOCOL.md): a snapshot, later edits do not change it. */

@@ -1,0 +1,159 @@
+// Every key of the lab's URL, in one place (docs/LAB_PROTOCOL.md, "Pages"): reading, defaults, writing.
+//
+//   /lab/{robot}?q=0.1,0.2&qd=0,0&qdd=0,0&g=1&fr=1&fN=0,0,0&nN=0,0,0
+//     &parts=total,inertial,coriolis,gravity,friction&units=deg&lang=de
+//     &mode=ne&step=forward.vd.1&embed=1&viewer=same-origin
+//
+// - state keys: q, qd, qdd in SI (rad, m, rad/s, …), g/fr gravity and friction on (1) or off (0), fN/nN the
+//   tool load in frame {n}, parts the torque parts drawn, units deg|rad for display. Missing keys take the
+//   defaults given by the caller (lab/state.js defaultState); values are kept exactly as parsed (no
+//   rounding), so a link reproduces its numbers bit for bit.
+// - page keys: lang (i18n.js: this page only), mode (live when missing), embed=1 (the lessons' iframe:
+//   3D view only), viewer=same-origin (load the viewer from this origin), robot (the id when the path has
+//   none).
+// - mode keys: owned by one mode each (MODE_KEYS); a mode reads and sets them through the lab's api
+//   (urlKey / setUrlKeys), never through location or history. They leave the URL with their mode.
+// Keys not listed here are not carried along.
+
+export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units"];
+export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot"];
+/** Keys that belong to one lab mode. */
+export const MODE_KEYS = { ne: ["step"] };
+
+/** Delay of the URL after slider input: replaceState at slider rate would be throttled by the browser. */
+export const WRITE_DELAY_MS = 150;
+
+/** One page key (lang, mode, embed, viewer, robot) of `search`, or null. */
+export function pageParam(name, search = location.search) {
+  if (!PAGE_KEYS.includes(name)) throw new Error(`url.js: ${name} is not a page key`);
+  return new URLSearchParams(search).get(name);
+}
+
+/** Pages other than the lab (start page): a `lang` given in the link follows the language switch. */
+export function followLang(lang) {
+  const params = new URLSearchParams(location.search);
+  if (!params.has("lang")) return;
+  params.set("lang", lang);
+  history.replaceState(history.state, "", `${location.pathname}?${params}${location.hash}`);
+}
+
+function parseList(text) {
+  return text.split(",").map((s) => (s.trim() === "" ? NaN : Number(s)));
+}
+
+/**
+ * Read the lab state from a query string over `defaults` (a fresh default state, changed in place).
+ * `partOrder` lists the known torque parts in display order. Returns {state, problems}; each problem is
+ * {key: i18n key, params} for a value that could not be used (the default is kept).
+ */
+export function parseState(search, robot, defaults, partOrder) {
+  const params = new URLSearchParams(search);
+  const state = defaults;
+  const problems = [];
+  const vector = (key, n) => {
+    if (!params.has(key)) return;
+    const vals = parseList(params.get(key));
+    const bad = vals.findIndex((v) => !Number.isFinite(v));
+    if (vals.length !== n) {
+      problems.push({ key: "error.link_length", params: { key, got: vals.length, n } });
+    } else if (bad >= 0) {
+      problems.push({ key: "error.link_number", params: { key, value: params.get(key).split(",")[bad] } });
+    } else {
+      state[key] = vals;
+    }
+  };
+  vector("q", robot.dof);
+  vector("qd", robot.dof);
+  vector("qdd", robot.dof);
+  vector("fN", 3);
+  vector("nN", 3);
+  if (params.has("g")) state.gravity_on = params.get("g") !== "0";
+  if (params.has("fr")) state.friction_on = params.get("fr") !== "0";
+  if (params.has("parts")) {
+    const names = params.get("parts").split(",").map((s) => s.trim()).filter(Boolean);
+    for (const name of names) {
+      if (!partOrder.includes(name)) problems.push({ key: "error.link_part", params: { value: name } });
+    }
+    state.parts = partOrder.filter((p) => names.includes(p));
+  }
+  if (params.get("units") === "rad" || params.get("units") === "deg") state.units = params.get("units");
+  return { state, problems };
+}
+
+const num = (v) => String(v); // shortest round-trip representation of a double
+
+/** The state keys of `state` as [key, value] pairs (all of them, so a copied link is complete). */
+export function stateEntries(state) {
+  return [
+    ["q", state.q.map(num).join(",")],
+    ["qd", state.qd.map(num).join(",")],
+    ["qdd", state.qdd.map(num).join(",")],
+    ["g", state.gravity_on ? "1" : "0"],
+    ["fr", state.friction_on ? "1" : "0"],
+    ["fN", state.fN.map(num).join(",")],
+    ["nN", state.nN.map(num).join(",")],
+    ["parts", state.parts.join(",")],
+    ["units", state.units],
+  ];
+}
+
+/** "?k=v&…" with commas left readable (URLSearchParams would write %2C). */
+export function queryString(entries) {
+  return "?" + entries.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v).replace(/%2C/g, ",")}`).join("&");
+}
+
+/** The lab page's URL: the page and mode keys it keeps, and writing the whole URL from the state. */
+export class LabUrl {
+  constructor(search = location.search) {
+    const p = new URLSearchParams(search);
+    this.mode = p.get("mode") || "live";
+    this.embed = p.get("embed");
+    this.viewer = p.get("viewer");
+    this.robot = p.get("robot");
+    this.modeValues = {};
+    for (const key of MODE_KEYS[this.mode] || []) if (p.has(key)) this.modeValues[key] = p.get(key);
+  }
+
+  /** The lab's mode changed: the old mode's keys leave the URL. */
+  setMode(mode) {
+    if (mode === this.mode) return;
+    this.mode = mode;
+    this.modeValues = {};
+  }
+
+  ownKey(name) {
+    if (!(MODE_KEYS[this.mode] || []).includes(name)) {
+      throw new Error(`url.js: "${name}" is not a URL key of mode "${this.mode}" (MODE_KEYS)`);
+    }
+  }
+
+  /** A mode key of the current mode (string) or null. */
+  key(name) {
+    this.ownKey(name);
+    return this.modeValues[name] ?? null;
+  }
+
+  /** Set mode keys of the current mode ({step: "forward.vd.1"}; null removes one). */
+  setKeys(values) {
+    for (const [name, value] of Object.entries(values)) {
+      this.ownKey(name);
+      if (value == null) delete this.modeValues[name];
+      else this.modeValues[name] = String(value);
+    }
+  }
+
+  /** The query string for `state` in language `lang`, with the page and mode keys. */
+  query(state, lang) {
+    const entries = [...stateEntries(state), ["lang", lang]];
+    if (this.mode !== "live") entries.push(["mode", this.mode]);
+    for (const key of MODE_KEYS[this.mode] || []) if (key in this.modeValues) entries.push([key, this.modeValues[key]]);
+    if (this.embed != null) entries.push(["embed", this.embed]);
+    if (this.viewer != null) entries.push(["viewer", this.viewer]);
+    return queryString(entries);
+  }
+
+  /** Write the URL (history.replaceState; the hash stays). */
+  write(path, state, lang) {
+    history.replaceState(history.state, "", path + this.query(state, lang) + location.hash);
+  }
+}
