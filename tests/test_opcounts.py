@@ -15,16 +15,14 @@ import pytest
 
 from app.dynamics import newton_euler as ne
 from app.dynamics import opcounts
+from app.dynamics.counting import Counted, Tally, counted_array
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
 from app.dynamics.newton_euler import newton_euler, newton_euler_tau
 from app.dynamics.opcounts import (
     NE_COUNTS_PER_JOINT,
-    Counted,
-    Tally,
     count_lagrange,
     count_newton_euler,
-    counted_array,
     lagrange_uicker_kahn,
     lecture_lagrange,
     lecture_newton_euler,
