@@ -219,7 +219,8 @@ def test_hostile_urdf_over_http(client):
     r = client.post("/api/robots", json={"urdf": urdf(
         2, visual='<visual><geometry><mesh filename="package://example-robot-data/../../../../etc/passwd"/>'
                   "</geometry></visual>")})
-    assert r.status_code == 422 and "does not resolve" in r.json()["detail"]
+    # a mesh outside the app's robot folders is never read: the robot loads without it, and says so
+    assert r.status_code == 201 and "do not resolve" in r.json()["warnings"][0]
     # the server keeps serving everyone else
     assert client.get("/api/robots").status_code == 200
 

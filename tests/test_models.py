@@ -13,8 +13,13 @@ from app.dynamics.chain import ModelError
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.urdf import example_robot_data_share, robot_from_urdf
 
-GOOD_ROW = {"joint": "revolute", "a": 1.0, "mass": 1.0, "com": [-0.5, 0, 0],
-            "inertia": [[0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]]}
+GOOD_ROW = {
+    "joint": "revolute",
+    "a": 1.0,
+    "mass": 1.0,
+    "com": [-0.5, 0, 0],
+    "inertia": [[0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]],
+}
 
 
 def dh(*rows):
@@ -51,8 +56,9 @@ def test_bad_dh_rows_are_rejected_naming_the_link(row, message):
 
 
 def test_massless_by_design_is_allowed():
-    robot = robot_from_dh(dh({"mass": 0.0, "massless": True, "inertia": [[0, 0, 0], [0, 0.35, 0],
-                                                                          [0, 0, 0]]}, {}))
+    robot = robot_from_dh(
+        dh({"mass": 0.0, "massless": True, "inertia": [[0, 0, 0], [0, 0.35, 0], [0, 0, 0]]}, {})
+    )
     assert robot.links[0].mass == 0.0
 
 
@@ -72,8 +78,9 @@ JOINT = """<joint name="j{i}" type="{type}"><parent link="l{p}"/><child link="l{
 
 
 def urdf(n=2, mass="1.0", jtype="revolute", visual="", head=""):
-    links = [LINK.format(name=f"l{i}", mass=mass if i else "1.0", visual=visual if i else "")
-             for i in range(n + 1)]
+    links = [
+        LINK.format(name=f"l{i}", mass=mass if i else "1.0", visual=visual if i else "") for i in range(n + 1)
+    ]
     joints = [JOINT.format(i=i, p=i - 1, type=jtype) for i in range(1, n + 1)]
     return f'{head}<robot name="test">{"".join(links)}{"".join(joints)}</robot>'
 
@@ -87,22 +94,15 @@ def test_a_clean_urdf_loads():
 @pytest.mark.parametrize(
     ("xml", "message"),
     [
-        (urdf(2, mass="0"), "'l1': mass is missing or zero"),
         (urdf(2, mass="-2"), "'l1': mass must not be negative"),
         (urdf(2, mass="nan"), "'l1' <mass>: expected 1 finite number"),
-        (urdf(2).replace('ixx="0.01"', 'ixx="5"', 2), "triangle inequality"),
-        (urdf(2, jtype="floating"), "type 'floating' is not supported"),
-        (urdf(2, jtype="continuous"), "type 'continuous' is not supported"),
+        (urdf(2).replace('ixx="0.01"', 'ixx="-5"', 2), "'l1': inertia tensor is not positive semi-definite"),
+        (urdf(2, jtype="floating"), "no movable joint"),
+        (urdf(2, jtype="ball"), "type 'ball' is not supported"),
         ("<robot name='x'><link name='a'></robot>", "not well-formed"),
         ("<html/>", "root element must be <robot>"),
         ("", "empty"),
         (urdf(250), "at most 200"),
-        (urdf(2, visual='<visual><geometry><mesh filename="/etc/passwd"/></geometry></visual>'),
-         "only package:// references"),
-        (urdf(2, visual='<visual><geometry><mesh filename="package://../../../etc/passwd"/>'
-                        "</geometry></visual>"), "does not resolve inside"),
-        (urdf(2, visual='<visual><geometry><mesh filename="file:///etc/passwd"/></geometry></visual>'),
-         "only package:// references"),
     ],
 )
 def test_bad_urdf_is_rejected_with_a_message(xml, message):
@@ -116,8 +116,25 @@ def test_urdf_without_inertial_names_the_link():
     start = xml.index('<link name="l2">')
     end = xml.index("</link>", start)
     xml = xml[:start] + '<link name="l2">' + xml[end:]
-    with pytest.raises(ModelError, match="link 'l2': mass is missing or zero"):
+    with pytest.raises(ModelError, match=r"joint 'j2' \(joint 2\) moves no mass.*'l2'"):
         robot_from_urdf("t", xml=xml)
+
+
+def test_a_triangle_inequality_violation_is_a_warning_and_continuous_joints_load():
+    robot = robot_from_urdf("t", xml=urdf(2).replace('ixx="0.01"', 'ixx="5"', 2), with_visuals=False)
+    assert any(
+        "link 'l1': principal moments violate the triangle inequality" in w for w in robot.meta["warnings"]
+    )
+    robot = robot_from_urdf("t", xml=urdf(2, jtype="continuous"), with_visuals=False)
+    assert robot.dof == 2 and np.allclose(robot.upper, np.pi)
+
+
+@pytest.mark.parametrize("ref", ["/etc/passwd", "package://../../../etc/passwd", "file:///etc/passwd"])
+def test_meshes_outside_the_robot_folders_are_never_read(ref):
+    vis = f'<visual><geometry><mesh filename="{ref}"/></geometry></visual>'
+    robot = robot_from_urdf("t", xml=urdf(2, visual=vis))
+    assert robot.visual_model.ngeoms == 0
+    assert "do not resolve inside the app's robot folders" in robot.meta["warnings"][0]
 
 
 BILLION_LAUGHS = """<?xml version="1.0"?><!DOCTYPE lolz [<!ENTITY lol "lol">
@@ -136,21 +153,29 @@ def test_hostile_xml_is_refused(xml):
 
 def test_meshes_of_example_robot_data_resolve():
     share = example_robot_data_share()
-    vis = ('<visual><geometry><mesh filename="package://example-robot-data/robots/ur_description/'
-           'meshes/ur5/visual/base.dae"/></geometry></visual>')
+    vis = (
+        '<visual><geometry><mesh filename="package://example-robot-data/robots/ur_description/'
+        'meshes/ur5/visual/base.dae"/></geometry></visual>'
+    )
     robot = robot_from_urdf("t", xml=urdf(1, visual=vis), package_dirs=[str(share)])
     assert robot.visual_model.ngeoms == 1
 
 
-def test_branching_trees_are_refused():
+def test_branching_trees_give_the_chain_to_a_tip():
     xml = urdf(2).replace('<parent link="l1"/><child link="l2"/>', '<parent link="l0"/><child link="l2"/>')
-    with pytest.raises(ModelError, match="only serial chains"):
-        robot_from_urdf("t", xml=xml, with_visuals=False)
+    robot = robot_from_urdf("t", xml=xml, with_visuals=False)  # two chains of one joint: either
+    assert robot.dof == 1 and robot.meta["tip"] in ("l1", "l2") and len(robot.meta["locked"]) == 1
+    robot = robot_from_urdf("t", xml=xml, with_visuals=False, tip="l2")
+    assert [j.name for j in robot.joints] == ["j2"] and robot.meta["locked"] == {"j1": 0.0}
+    robot = robot_from_urdf("t", xml=xml, with_visuals=False, tip="l1")
+    assert [j.name for j in robot.joints] == ["j1"] and robot.meta["locked"] == {"j2": 0.0}
+    assert any("the URDF is a tree" in n for n in robot.meta["notes"])
 
 
 # --- purity of the core ----------------------------------------------------------------------------
 
-# app.notation: the notation table (stdlib only); defusedxml: the safe XML parser for untrusted URDF text (a parser, not a web or viewer module)
+# app.notation: the notation table (stdlib only); defusedxml: the safe XML parser for untrusted
+# URDF text (a parser, not a web or viewer module)
 ALLOWED = {"numpy", "pinocchio", "sympy", "numba", "defusedxml", "__future__"} | set(sys.stdlib_module_names)
 
 

@@ -46,13 +46,18 @@ class RobotRegistry:
                 return robot
         raise UnknownRobot(robot_id)
 
-    def add(self, *, urdf: str | None = None, dh: dict | None = None) -> Robot:
-        """Build a user robot from URDF text or a DH table; raises ModelError with a message."""
+    def add(self, *, urdf: str | None = None, dh: dict | None = None, tip: str | None = None,
+            locked: dict[str, float] | None = None) -> Robot:
+        """Build a user robot from URDF text (the chain root → ``tip``, ``locked`` joints held at the
+        given values) or a DH table; raises ModelError with a message."""
         if (urdf is None) == (dh is None):
             raise ModelError("send exactly one of 'urdf' (URDF text) or 'dh' (a DH table)")
         rid = "user-" + secrets.token_hex(6)
         if urdf is not None:
-            robot = robot_from_urdf(rid, xml=urdf, package_dirs=[str(example_robot_data_share())])
+            robot = robot_from_urdf(rid, xml=urdf, package_dirs=[str(example_robot_data_share())],
+                                    tip=tip, lock_joints=locked)
+        elif tip is not None or locked:
+            raise ModelError("'tip' and 'locked' apply to a URDF only")
         else:
             robot = robot_from_dh(dict(dh), robot_id=rid)
         robot.meta["user"] = True
@@ -73,8 +78,12 @@ def robot_detail(robot: Robot) -> dict:
             "friction": robot.friction.tolist(),
             "description": robot.description,
             "frames": "dh" if robot.source == "dh" else "urdf-joint-axis",
+            "notes": list(robot.meta.get("notes", [])),
+            "warnings": list(robot.meta.get("warnings", [])),
         }
     )
+    if robot.source == "urdf" and "tip" in robot.meta:
+        out["chain"] = {"root": robot.meta["root"], "tip": robot.meta["tip"], "locked": robot.meta["locked"]}
     for j, joint in zip(out["joints"], robot.joints, strict=True):
         j["velocity"] = joint.velocity
         j["effort"] = joint.effort

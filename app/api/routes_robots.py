@@ -60,7 +60,7 @@ def get_robot(robot_id: RobotId, registry: Registry):
     "", status_code=201, response_model=RobotDetail, summary="Add a robot from URDF text or a DH table"
 )
 def add_robot(body: RobotCreate, registry: Registry):
-    robot = registry.add(urdf=body.urdf, dh=body.dh)
+    robot = registry.add(urdf=body.urdf, dh=body.dh, tip=body.tip, locked=body.locked)
     return JSON(robot_detail(robot), status_code=201)
 
 

@@ -45,6 +45,10 @@ class RobotCreate(BaseModel):
     model_config = ConfigDict(extra="forbid")
     urdf: Annotated[str, Field(max_length=2_000_000)] | None = None
     dh: dict[str, Any] | None = None
+    tip: Annotated[str, Field(max_length=200)] | None = Field(
+        None, description="URDF: the tip link of the chain (default: a tool-named link or the longest chain)")
+    locked: Annotated[dict[str, float], Field(max_length=200)] | None = Field(
+        None, description="URDF: joints to lock and their values (rad or m); joints off the chain lock at 0")
 
 
 class JointInfo(BaseModel):
@@ -65,6 +69,8 @@ class RobotDetail(RobotSummary):
     poses: dict[str, list[float]]
     gravity: list[float]
     friction: list[float]
+    notes: list[str] = []
+    warnings: list[str] = []
 
 
 class DynamicsResponse(BaseModel):

@@ -5,29 +5,27 @@ i+1 (so its origin lies on the axis of joint i+1, as in standard DH); frame {n} 
 itself; frame {0} is the placement of joint 1 in the URDF root frame. The joint axis ``axis[i]``
 (in {i}) takes the place of ⁱe_zi.
 
-URDF text from users is untrusted: it is parsed with ``defusedxml`` (no DTDs, no entity expansion,
-no external entities), its size and link count are bounded, mesh references must resolve inside the
-app's own package folders, and inertias are checked before pinocchio sees the file.
+The URDF text is checked and rewritten by :mod:`.urdf_tree` (safe parsing, the chain root → tip of a
+tree, continuous and mimic joints, limits, meshes only inside the app's robot folders, inertias of the
+links that move); pinocchio builds the model from the rewritten text and locks the joints off the chain
+with ``buildReducedModel`` (their links stay as mass on the chain).
 """
 
 from __future__ import annotations
 
 import os
+import re
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-from defusedxml import ElementTree as SafeET
-from defusedxml.common import DefusedXmlException
 
 from .chain import Joint, Link, ModelError, Robot
 from .pin_model import add_lecture_frames
-from .validate import MAX_DOF, check_inertia, check_mass
-
-MAX_URDF_BYTES = 2_000_000
-MAX_LINKS = 200
+from .urdf_tree import prepare_urdf
+from .validate import MAX_DOF, check_inertia
 
 
 def example_robot_data_share() -> Path:
@@ -42,97 +40,55 @@ def example_robot_data_share() -> Path:
     raise ModelError("the example-robot-data package is not installed (pip install example-robot-data)")
 
 
-def _floats(where: str, text: str | None, n: int, default: str) -> np.ndarray:
-    try:
-        v = np.array([float(x) for x in (text or default).split()])
-    except ValueError:
-        raise ModelError(f"{where}: expected {n} numbers, got {text!r}") from None
-    if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise ModelError(f"{where}: expected {n} finite numbers, got {text!r}")
-    return v
-
-
-def _resolve_mesh(filename: str, package_dirs: Sequence[str]) -> Path:
-    """A mesh reference must be ``package://pkg/...`` resolving inside one of ``package_dirs``."""
-    if not filename.startswith("package://"):
-        raise ModelError(
-            f"mesh '{filename}': only package:// references into the app's robot folders are allowed"
-        )
-    rel = filename[len("package://") :]
-    for base in package_dirs:
-        root = Path(base).resolve()
-        cand = (root / rel).resolve()
-        if cand.is_relative_to(root) and cand.is_file():
-            return cand
-    raise ModelError(f"mesh '{filename}' does not resolve inside the app's robot folders")
-
-
-def check_urdf_text(xml: str, package_dirs: Sequence[str], locked: Sequence[str] = ()) -> None:
-    """Structural and safety checks on URDF text before pinocchio parses it (``locked``: joints that
-    will be locked, which may be mimic joints)."""
-    if not isinstance(xml, str) or not xml.strip():
-        raise ModelError("the URDF is empty")
-    if len(xml.encode("utf-8", "replace")) > MAX_URDF_BYTES:
-        raise ModelError(f"the URDF is larger than {MAX_URDF_BYTES // 1_000_000} MB")
-    try:
-        root = SafeET.fromstring(xml, forbid_dtd=True, forbid_entities=True, forbid_external=True)
-    except DefusedXmlException as exc:
-        raise ModelError(f"the URDF uses forbidden XML features (DTD or entities): {exc}") from None
-    except SafeET.ParseError as exc:
-        raise ModelError(f"the URDF is not well-formed XML: {exc}") from None
-    if root.tag != "robot":
-        raise ModelError(f"the URDF's root element must be <robot>, got <{root.tag}>")
-    links = root.findall("link")
-    joints = root.findall("joint")
-    if not links:
-        raise ModelError("the URDF has no <link>")
-    if len(links) > MAX_LINKS or len(joints) > MAX_LINKS:
-        raise ModelError(f"the URDF has {len(links)} links; at most {MAX_LINKS} are supported")
-    for link in links:
-        name = link.get("name", "?")
-        inertial = link.find("inertial")
-        if inertial is not None:
-            mass_el = inertial.find("mass")
-            check_mass(name, float("nan") if mass_el is None else _floats(
-                f"link '{name}' <mass>", mass_el.get("value"), 1, "nan")[0], massless=True)
-            ie = inertial.find("inertia")
-            if ie is None:
-                raise ModelError(f"link '{name}': <inertial> has no <inertia>")
-            vals = {}
-            for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
-                vals[k] = _floats(f"link '{name}' <inertia {k}>", ie.get(k), 1, "0")[0]
-            check_inertia(name, [[vals["ixx"], vals["ixy"], vals["ixz"]],
-                                 [vals["ixy"], vals["iyy"], vals["iyz"]],
-                                 [vals["ixz"], vals["iyz"], vals["izz"]]])
-        for geom in link.iter("mesh"):
-            _resolve_mesh(geom.get("filename", ""), package_dirs)
-    for joint in joints:
-        jname = joint.get("name", "?")
-        jtype = joint.get("type")
-        if jtype not in ("revolute", "prismatic", "fixed"):
-            raise ModelError(
-                f"joint '{jname}': type '{jtype}' is not supported (revolute, prismatic or fixed)"
-            )
-        if joint.find("mimic") is not None and jname not in locked:
-            raise ModelError(f"joint '{jname}': mimic joints are not supported")
-        limit = joint.find("limit")
-        if jtype != "fixed" and limit is None:
-            raise ModelError(f"joint '{jname}': a {jtype} joint needs a <limit lower upper>")
+_UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
 
 def _axis_of(jm) -> tuple[str, np.ndarray]:
+    """(type, unit axis in the joint frame) of a one-DOF pinocchio joint (RX…PZ, unaligned)."""
     short = jm.shortname()
-    table = {"X": 0, "Y": 1, "Z": 2}
-    if short in ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY",
-                 "JointModelPZ"):
-        e = np.zeros(3)
-        e[table[short[-1]]] = 1.0
-        return ("revolute" if short[10] == "R" else "prismatic"), e
-    if short == "JointModelRevoluteUnaligned":
-        return "revolute", np.asarray(jm.axis, dtype=float).copy()
-    if short == "JointModelPrismaticUnaligned":
-        return "prismatic", np.asarray(jm.axis, dtype=float).copy()
-    raise ModelError(f"pinocchio joint type {short} is not supported (revolute or prismatic only)")
+    if re.fullmatch(r"JointModel[RP][XYZ]", short):
+        return ("revolute" if short[10] == "R" else "prismatic"), np.array(_UNIT[short[-1]])
+    if short in ("JointModelRevoluteUnaligned", "JointModelPrismaticUnaligned"):
+        e = np.asarray(jm.extract().axis, dtype=float).copy()
+        return ("revolute" if "Revolute" in short else "prismatic"), e / np.linalg.norm(e)
+    raise ModelError(f"the joint kind {short[10:]} is not supported (revolute or prismatic only)")
+
+
+def _pin_message(exc: Exception) -> str:
+    """pinocchio/urdfdom's error text without source paths and C++ locations."""
+    lines = [ln.strip() for ln in str(exc).splitlines()]
+    errs = [ln[len("Error:") :].strip() for ln in lines if ln.startswith("Error:")]
+    text = "; ".join(errs) or (lines[0] if lines else "")
+    return re.sub(r"(/[\w.+-]+)+", "<path>", text)[:300]
+
+
+def check_regular(robot: Robot, samples: int = 2) -> None:
+    """Refuse a robot whose M(q) is singular (a joint that moves no mass), naming the joint.
+
+    M(q) is evaluated with pinocchio's crba at ``samples`` seeded states within the joint limits; the
+    robot is refused only if it is singular at all of them (a structural, not a pose-dependent,
+    singularity)."""
+    model = robot.pin_model
+    data = model.createData()
+    rng = np.random.default_rng(7)
+    lo, hi = robot.lower, robot.upper
+    worst = None
+    for _ in range(samples):
+        q = lo + (hi - lo) * rng.random(robot.dof)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        w, V = np.linalg.eigh(M)
+        if w[0] > 1e-12 * max(w[-1], 1e-300) and w[-1] > 0:
+            return
+        worst = V[:, 0]
+    diag = np.diag(M)
+    empty = np.flatnonzero(diag <= 1e-12 * max(float(diag.max()), 1e-300))
+    k = int(empty[0]) if empty.size else int(np.argmax(np.abs(worst)))
+    joint = robot.joints[k]
+    raise ModelError(
+        f"joint '{joint.name}' (joint {k + 1}) moves no mass: M(q) is singular; give the link "
+        f"'{robot.links[k].name}' or a link beyond it a mass and inertia"
+    )
 
 
 def robot_from_pin(
@@ -179,14 +135,14 @@ def robot_from_pin(
         F.append(Fi)
         inertia = model.inertias[i]
         link_name = child_links[i - 1] if child_links else model.names[i]
-        mass = check_mass(link_name, inertia.mass)
+        mass = float(inertia.mass)
         RF, pF = Fi[:3, :3], Fi[:3, 3]
         links.append(
             Link(
                 name=link_name,
                 mass=mass,
                 u_c=RF.T @ (inertia.lever - pF),
-                I_c=check_inertia(link_name, RF.T @ inertia.inertia @ RF),
+                I_c=check_inertia(link_name, RF.T @ inertia.inertia @ RF, massless=True, mass=mass),
             )
         )
     T_base = model.jointPlacements[1].homogeneous
@@ -226,54 +182,51 @@ def robot_from_urdf(
     path: str | os.PathLike | None = None,
     name: str | None = None,
     lock_joints: Mapping[str, float] | None = None,
+    tip: str | None = None,
     poses: Mapping[str, Sequence[float]] | None = None,
     package_dirs: Sequence[str] | None = None,
     description: Mapping[str, str] | None = None,
     with_visuals: bool = True,
 ) -> Robot:
-    """Load a URDF (text or file), lock the named joints, and build the :class:`Robot`."""
+    """Load a URDF (text or file) as the serial chain root → ``tip`` (default: a tool-named link or
+    the end of the longest chain), with ``lock_joints`` (name → rad or m) and every joint off the
+    chain locked, and build the :class:`Robot`. Notes on what was decided (chain, locked joints,
+    continuous ranges) go to ``robot.meta["notes"]``, lost geometry to ``robot.meta["warnings"]``."""
     if package_dirs is None:
         package_dirs = [str(example_robot_data_share())]
+    base_dir = None
     if xml is None:
         if path is None:
             raise ModelError("robot_from_urdf needs xml text or a path")
         xml = Path(path).read_text(encoding="utf-8")
-    check_urdf_text(xml, package_dirs, tuple(lock_joints or ()))
+        base_dir = str(Path(path).resolve().parent)
+    plan = prepare_urdf(xml, package_dirs, tip=tip, locked=lock_joints, base_dir=base_dir)
     try:
-        model = pin.buildModelFromXML(xml)
+        model = pin.buildModelFromXML(plan.xml)
     except Exception as exc:  # pinocchio's parser raises plain RuntimeErrors
-        raise ModelError(f"pinocchio could not build the URDF: {exc}") from None
+        raise ModelError(f"the URDF could not be read: {_pin_message(exc)}") from None
     visual = None
     if with_visuals:
         try:
-            visual = pin.buildGeomFromUrdfString(model, xml, pin.GeometryType.VISUAL,
-                                                 package_dirs=list(package_dirs))
+            visual = pin.buildGeomFromUrdfString(
+                model, plan.xml, pin.GeometryType.VISUAL, package_dirs=list(package_dirs)
+            )
         except Exception as exc:
-            raise ModelError(f"the URDF's visual geometry could not be loaded: {exc}") from None
-    if lock_joints:
-        ids, q0 = [], pin.neutral(model)
-        for jname, val in lock_joints.items():
-            if not model.existJointName(jname):
-                raise ModelError(f"joint '{jname}' to lock does not exist")
-            jid = model.getJointId(jname)
-            ids.append(jid)
-            q0[model.joints[jid].idx_q] = float(val)
+            plan.warnings.append(f"the robot is shown without meshes: {_pin_message(exc)}")
+    ids, q0 = [], pin.neutral(model)
+    for jname, val in plan.locked.items():
+        jid = model.getJointId(jname)
+        ids.append(jid)
+        q0[model.joints[jid].idx_q] = float(val)
+    if ids:
         if visual is not None:
-            model, visual = pin.buildReducedModel(model, visual, ids, q0)
+            model, visual = pin.buildReducedModel(model, visual, sorted(ids), q0)
         else:
-            model = pin.buildReducedModel(model, ids, q0)
-    # the URDF name of each joint's child link, for error messages
-    children = {}
-    root = SafeET.fromstring(xml)
-    for j in root.findall("joint"):
-        child = j.find("child")
-        if child is not None:
-            children[j.get("name")] = child.get("link")
-    child_links = [children.get(model.names[i], model.names[i]) for i in range(1, model.njoints)]
-    robot_name = name or root.get("name") or robot_id
-    return robot_from_pin(
+            model = pin.buildReducedModel(model, sorted(ids), q0)
+    child_links = [plan.child_link.get(model.names[i], model.names[i]) for i in range(1, model.njoints)]
+    robot = robot_from_pin(
         robot_id,
-        robot_name,
+        name or plan.name or robot_id,
         model,
         visual,
         child_links=child_links,
@@ -281,3 +234,14 @@ def robot_from_urdf(
         package_dirs=package_dirs,
         description=description,
     )
+    check_regular(robot)
+    robot.meta.update(
+        {
+            "root": plan.root,
+            "tip": plan.tip,
+            "locked": dict(plan.locked),
+            "notes": list(plan.notes),
+            "warnings": list(plan.warnings),
+        }
+    )
+    return robot

@@ -33,14 +33,18 @@ def check_mass(link_name: str, mass: float, massless: bool = False) -> float:
     return m
 
 
-def check_inertia(link_name: str, inertia, massless: bool = False) -> np.ndarray:
+def check_inertia(link_name: str, inertia, massless: bool = False, mass: float = 0.0) -> np.ndarray:
     """The inertia tensor about the centre of mass, kg·m²: a finite, symmetric, positive
     semi-definite 3×3 matrix whose principal moments satisfy the triangle inequality
     (I1 + I2 ≥ I3 for every ordering).
 
     A link that is massless by design may carry a pure rotational inertia that no real body has
     (Corke's Puma 560 link 1: I = diag(0, 0.35, 0), the lumped inertia about joint 1): for such links the
-    triangle inequality is not required."""
+    triangle inequality is not required.
+
+    Tolerances are relative to the link's own scale, :func:`inertia_scale` (its largest entry, or
+    ``mass`` × (1 mm)² for a body that is tiny or a point mass), so that rounding noise (±1e-20 on a
+    0.3 kg link) passes and a clearly negative principal moment does not."""
     try:
         I = np.asarray(inertia, dtype=float)
     except (TypeError, ValueError):
@@ -49,7 +53,7 @@ def check_inertia(link_name: str, inertia, massless: bool = False) -> np.ndarray
         raise ModelError(f"link '{link_name}': inertia tensor must be 3×3, got shape {I.shape}")
     if not np.all(np.isfinite(I)):
         raise ModelError(f"link '{link_name}': inertia tensor contains NaN or infinity")
-    scale = max(float(np.abs(I).max()), 1e-12)
+    scale = inertia_scale(I, mass)
     if not np.allclose(I, I.T, rtol=0, atol=INERTIA_TOL * scale):
         raise ModelError(f"link '{link_name}': inertia tensor is not symmetric: {I.tolist()}")
     I = 0.5 * (I + I.T)
@@ -66,6 +70,21 @@ def check_inertia(link_name: str, inertia, massless: bool = False) -> np.ndarray
             "triangle inequality I1 + I2 ≥ I3; no real body has this inertia"
         )
     return I
+
+
+#: m²: a link of mass m is allowed rounding noise relative to m·(1 mm)² in its inertia.
+LINK_SIZE_SQ = 1e-6
+
+
+def inertia_scale(I: np.ndarray, mass: float = 0.0) -> float:
+    """kg·m²: the scale of a link's inertia for relative tolerances (never below 1e-12)."""
+    return max(float(np.abs(I).max()), LINK_SIZE_SQ * max(float(mass), 0.0), 1e-12)
+
+
+def triangle_gap(I: np.ndarray, mass: float = 0.0) -> float:
+    """kg·m²: how far the principal moments miss I1 + I2 ≥ I3 beyond the tolerance (0 if they do not)."""
+    a, b, c = np.linalg.eigvalsh(0.5 * (I + I.T))
+    return max(0.0, float(c - a - b) - INERTIA_TOL * inertia_scale(I, mass))
 
 
 def check_vector(name: str, value, n: int, *, lower=None, upper=None) -> np.ndarray:
