@@ -27,7 +27,8 @@ from websockets.sync.client import connect
 
 from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
-from app.viewer import PART_ORDER, RobotScene
+from app.notation import PART_ORDER
+from app.viewer.scene import RobotScene
 
 
 def _drain(url: str, stop: threading.Event, connected: threading.Event) -> None:

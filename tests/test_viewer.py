@@ -18,9 +18,11 @@ from app.dynamics.chain import frame_poses
 from app.dynamics.decomposition import decompose
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
-from app.viewer import PART_COLORS, PART_ORDER, RobotScene, robot_pieces
-from app.viewer.colors import PARTS_JSON
-from app.viewer.scene import MAX_ANGLE, PRISMATIC_MAX
+from app.notation import NOTATION_JSON, PART_ORDER
+from app.viewer.colors import PART_COLORS
+from app.viewer.geometry import robot_pieces
+from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX
+from app.viewer.scene import RobotScene
 
 ALL = {"parts": list(PART_ORDER), "frames": True, "vectors": True}
 
@@ -99,14 +101,15 @@ def signed_angle(d0, d1, axis) -> float:
 # ------------------------------------------------------------------------------------------- colours
 
 
-def test_colours_come_from_parts_json():
-    data = json.loads(PARTS_JSON.read_text(encoding="utf-8"))
-    assert list(PART_ORDER) == data["order"]
-    for part in PART_ORDER:
-        hex_ = data["colors"][part]
-        assert PART_COLORS[part].hex == hex_
+def test_colours_come_from_the_notation_table():
+    data = json.loads(NOTATION_JSON.read_text(encoding="utf-8"))
+    parts = sorted(data["parts"], key=lambda p: p["order"])
+    assert list(PART_ORDER) == [p["key"] for p in parts] == list(PART_COLORS)
+    for p in parts:
+        hex_ = p["colour"]
+        assert PART_COLORS[p["key"]].hex == hex_
         rgb = tuple(int(hex_[k : k + 2], 16) / 255 for k in (1, 3, 5))
-        assert PART_COLORS[part].rgb == pytest.approx(rgb)
+        assert PART_COLORS[p["key"]].rgb == pytest.approx(rgb)
 
 
 # ----------------------------------------------------------------------------------- torque overlays

@@ -1,19 +1,11 @@
-"""The viser adapter: robot geometry, torque overlays, lecture frames and trace vectors in a viser scene.
+"""The viewer: a robot, its torque overlays, lecture frames and trace vectors in a 3-D scene.
 
-Imports viser, trimesh, numpy, pinocchio and :mod:`app.dynamics` only (nothing from ``app.api``).
+* :mod:`.overlays` — the overlay geometry as numpy arrays (world frame, m; N·m → arc angle), no
+  drawing library: reusable by any view (viser here, a meshcat notebook view later);
+* :mod:`.scene` — the viser adapter (:class:`~.scene.RobotScene`), with :mod:`.arrows`;
+* :mod:`.geometry` — link meshes (URDF) and shapes (DH robots) as trimesh pieces;
+* :mod:`.colors` — part colours from the notation table; :mod:`.camera`, :mod:`.stepper_view`.
+
+Nothing here imports ``app.api``; importing the package imports none of its modules (so that
+``app.viewer.overlays`` loads without trimesh or viser).
 """
-
-from .colors import PART_COLORS, PART_LABELS, PART_ORDER, PartColor
-from .geometry import Piece, robot_pieces, robot_size
-from .scene import RobotScene
-
-__all__ = [
-    "PART_COLORS",
-    "PART_LABELS",
-    "PART_ORDER",
-    "PartColor",
-    "Piece",
-    "RobotScene",
-    "robot_pieces",
-    "robot_size",
-]

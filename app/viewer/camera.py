@@ -51,8 +51,7 @@ def apply_view(client, robot: Robot, timeout: float = 3.0) -> bool:
     view = view_for(robot)
     # (scene.set_up_direction would rotate the client's world and with it the camera coordinates)
     t0 = time.monotonic()
-    while getattr(client.camera, "_state", None) is not None and \
-            client.camera._state.update_timestamp == 0.0:
+    while getattr(client.camera, "_state", None) is not None and client.camera._state.update_timestamp == 0.0:
         if time.monotonic() - t0 > timeout:
             return False
         time.sleep(0.02)

@@ -1,23 +1,25 @@
-"""Colours of the torque parts, read once from ``static/parts.json`` (the one place they are defined).
+"""Colours of the torque parts for the viewer, from the notation table (:data:`app.notation.PARTS`).
 
-``PART_ORDER`` is the drawing and table order (total first); ``PART_COLORS[part]`` carries the colour
-as the hex string of the JSON file and as an RGB tuple with channels in 0 … 1 (viser's float colours).
+``PART_COLORS[part]`` (in the table's order, :data:`app.notation.PART_ORDER`: total first) carries the
+colour as the table's hex string and as an RGB tuple with channels in 0 … 1 (viser's float colours).
 
 >>> PART_COLORS["gravity"].hex, PART_COLORS["gravity"].rgb
 ('#2ca02c', (0.17254901960784313, 0.6274509803921569, 0.17254901960784313))
+>>> to_rgb("#ff0000"), to_rgb((0, 128, 255)), to_rgb("gravity") == PART_COLORS["gravity"].rgb
+((1.0, 0.0, 0.0), (0.0, 0.5019607843137255, 1.0), True)
 """
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
 from typing import NamedTuple
 
-PARTS_JSON = Path(__file__).resolve().parents[2] / "static" / "parts.json"
+import numpy as np
+
+from app.notation import PART_ORDER, PARTS
 
 
 class PartColor(NamedTuple):
-    """One part's colour: ``hex`` as in parts.json (``#rrggbb``), ``rgb`` with channels in 0 … 1."""
+    """One part's colour: ``hex`` as in notation.json (``#rrggbb``), ``rgb`` with channels in 0 … 1."""
 
     hex: str
     rgb: tuple[float, float, float]
@@ -35,16 +37,35 @@ def hex_to_rgb(hex_colour: str) -> tuple[float, float, float]:
     return (r, g, b)
 
 
-def load_parts(path: Path = PARTS_JSON) -> tuple[tuple[str, ...], dict[str, PartColor], dict]:
-    """Read the part order, colours and labels from ``parts.json``; fail if a part has no colour."""
-    with path.open(encoding="utf-8") as fh:
-        data = json.load(fh)
-    order = tuple(data["order"])
-    colours = data["colors"]
-    missing = [p for p in order if p not in colours]
-    if missing:
-        raise ValueError(f"{path}: parts {missing} are in 'order' but have no entry in 'colors'")
-    return order, {p: PartColor(colours[p], hex_to_rgb(colours[p])) for p in order}, data.get("labels", {})
+def rgb_to_hex(rgb) -> str:
+    """(r, g, b) in 0 … 1 → ``"#rrggbb"``."""
+    return "#" + "".join(f"{round(255 * float(c)):02x}" for c in rgb)
 
 
-PART_ORDER, PART_COLORS, PART_LABELS = load_parts()
+def to_rgb(colour) -> tuple[float, float, float]:
+    """A colour given as '#rrggbb', a part name, or an RGB tuple (0 … 1 floats or 0 … 255 ints)."""
+    if isinstance(colour, str):
+        if colour in PART_COLORS:
+            return PART_COLORS[colour].rgb
+        return hex_to_rgb(colour)
+    c = np.asarray(colour, dtype=float).reshape(-1)
+    if c.shape != (3,):
+        raise ValueError(f"colour {colour!r}: expected '#rrggbb' or 3 numbers")
+    if np.issubdtype(np.asarray(colour).dtype, np.integer) or c.max() > 1.0:
+        c = c / 255.0
+    return (float(c[0]), float(c[1]), float(c[2]))
+
+
+def faint(colour, amount: float = 0.65) -> tuple[float, float, float]:
+    """``colour`` blended towards white by ``amount`` (0: unchanged, 1: white), RGB in 0 … 1."""
+    rgb = np.asarray(to_rgb(colour))
+    return tuple(float(x) for x in rgb + (1.0 - rgb) * amount)
+
+
+PART_COLORS: dict[str, PartColor] = {
+    k: PartColor(PARTS[k].colour, hex_to_rgb(PARTS[k].colour)) for k in PART_ORDER
+}
+
+U_NEXT_RGB = (0.09, 0.75, 0.81)  # ⁱu_{i+1}, tab:cyan
+U_C_RGB = (0.74, 0.74, 0.13)  # ⁱu_Ci, tab:olive
+HIGHLIGHT_RGB = (1.0, 0.84, 0.0)  # the tinted hull of the link being computed

@@ -29,6 +29,8 @@ import trimesh
 
 from app.dynamics.chain import Robot
 
+from .overlays import robot_size
+
 # Colours of the DH shapes (RGB 0 … 1), chosen away from the torque-part colours.
 LINK_RGB = (0.74, 0.76, 0.80)
 JOINT_RGB = (0.26, 0.29, 0.33)
@@ -103,16 +105,6 @@ def robot_pieces(robot: Robot) -> tuple[Piece, ...]:
             pieces = tuple(dh_pieces(robot))
         _PIECES.put(robot, pieces)
     return pieces
-
-
-def robot_size(robot: Robot) -> float:
-    """A characteristic length of the robot (m): the summed lengths of the fixed offsets F_i plus the
-    largest prismatic stroke, at least 0.1 m. The viewer scales its shapes and overlays by it."""
-    length = float(np.sum(np.linalg.norm(robot.F[:, :3, 3], axis=1)))
-    for j in robot.joints:
-        if j.type == "prismatic":
-            length += max(abs(j.lower), abs(j.upper))
-    return max(length, 0.1)
 
 
 # --------------------------------------------------------------------------------------------- URDF
