@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
 import pytest
@@ -326,3 +327,30 @@ def test_server_errors_in_german(page):
     err.wait_for(state="visible")
     text = err.inner_text()
     assert "q[1] = 9 liegt außerhalb des zulässigen Bereichs" in text, text
+
+
+def test_url_keys_belong_to_one_module(page):
+    """js/url.js owns every key: unknown keys are not carried along, a mode's key only in its mode."""
+    open_lab(page, "/lab/lecture-2link?lang=en&foo=1&step=forward.vd.1&embed=0")
+    settled(page)
+    page.wait_for_function("() => new URLSearchParams(location.search).has('parts')")
+    params = parse_qs(urlsplit(page.url).query)
+    assert "foo" not in params, "a key js/url.js does not know is dropped"
+    assert "step" not in params, "step belongs to the Newton–Euler mode, not to live"
+    assert params["embed"] == ["0"], "page keys stay"
+    threw = page.evaluate(
+        "() => { try { window.robodynLab.setUrlKeys({step: 'forward.vd.1'}); return false; }"
+        " catch (e) { return String(e.message); } }"
+    )
+    assert threw and "step" in threw
+
+
+def test_the_mode_api_is_what_static_readme_documents(page):
+    """A mode may use exactly the members of labApi; static/README.md lists them all, and only them."""
+    readme = (Path(__file__).resolve().parents[2] / "static" / "README.md").read_text("utf-8")
+    table = readme.split("| member | what |", 1)[1].split("\n\n", 1)[0]
+    documented = set(re.findall(r"^\| `(\w+)", table, flags=re.M))
+    open_lab(page, "/lab/lecture-2link")
+    settled(page)
+    members = set(page.evaluate("() => Object.keys(window.robodynLab)"))
+    assert members == documented

@@ -1,51 +1,43 @@
 // Pure helpers of the Newton–Euler stepper: step keys (deep link), plain-text symbols, number formats.
+// The quantities, their order per link (forward) and per frame (backward) and their symbols come from the
+// notation table (`N` = js/notation.js makeNotation/loadNotation).
+
+import { sup } from "../../notation.js";
 
 const MINUS = "\u2212";
 const SUP = "⁰¹²³⁴⁵⁶⁷⁸⁹";
-const SUB = "₀₁₂₃₄₅₆₇₈₉";
-export const sup = (n) => String(n).replace(/\d/g, (d) => SUP[d]).replace("-", "⁻");
-export const sub = (n) => String(n).replace(/\d/g, (d) => SUB[d]);
-
-/** The lecture's order of the quantities per link (forward) and per frame (backward). */
-export const FORWARD = ["omega", "omegad", "vd", "vd_c", "f_c", "n_c"];
-export const BACKWARD = ["f", "n", "tau"];
 
 /** "forward.vd.1": the deep-link key of an equation record (pass.quantity.index). */
 export const stepKey = (e) => `${e.pass}.${e.quantity}.${e.index}`;
 
 /** {pass, quantity, index} from a deep-link key, or null when it is not one. */
-export function parseKey(text) {
+export function parseKey(text, N) {
   const m = /^(forward|backward)\.([a-z_]+)\.(\d+)$/.exec(String(text || "").trim());
   if (!m) return null;
   const [, pass, quantity, index] = m;
-  if (!(pass === "forward" ? FORWARD : BACKWARD).includes(quantity)) return null;
+  if (!(pass === "forward" ? N.FORWARD : N.BACKWARD).includes(quantity)) return null;
   return { pass, quantity, index: Number(index) };
 }
 
 /**
  * Where a key should be in the server's list for a robot with n joints (before the list is known):
- * forward i = 1 … n, six each; backward i = n-1 … 0, three each. null if the key is out of range.
+ * forward i = 1 … n, one record per forward quantity each; backward i = n-1 … 0, one per backward
+ * quantity each. null if the key is out of range.
  */
-export function guessIndex(key, n) {
+export function guessIndex(key, n, N) {
   if (!key) return null;
+  const perLink = N.FORWARD.length;
+  const perFrame = N.BACKWARD.length;
   if (key.pass === "forward") {
     if (key.index < 1 || key.index > n) return null;
-    return (key.index - 1) * 6 + FORWARD.indexOf(key.quantity);
+    return (key.index - 1) * perLink + N.FORWARD.indexOf(key.quantity);
   }
   if (key.index < 0 || key.index > n - 1) return null;
-  return 6 * n + (n - 1 - key.index) * 3 + BACKWARD.indexOf(key.quantity);
+  return perLink * n + (n - 1 - key.index) * perFrame + N.BACKWARD.indexOf(key.quantity);
 }
 
 /** A plain-text symbol for lists and titles, e.g. ¹v̇C₁, ²f₂, τ₃. */
-export function plainSymbol(e) {
-  const i = e.index;
-  const names = {
-    omega: "ω", omegad: "ω̇", vd: "v̇", vd_c: "v̇", f_c: "f", n_c: "n", f: "f", n: "n",
-  };
-  if (e.quantity === "tau") return `τ${sub(i + 1)}`;
-  const c = e.quantity.endsWith("_c") ? `C${sub(i)}` : sub(i);
-  return `${sup(i)}${names[e.quantity]}${c}`;
-}
+export const plainSymbol = (e, N) => N.symbolPlain(e.quantity, e.index);
 
 /** A number with 4 significant digits, a real minus sign and no "−0". */
 export function fmt4(x) {
