@@ -12,10 +12,11 @@ from fastapi.testclient import TestClient
 from app.api import create_app
 from app.api.settings import Settings
 from app.dynamics.library import builtin_robot
-from app.explain.equations import explain
 from app.dynamics.newton_euler import newton_euler
+from app.explain.equations import explain
+from app.notation import QUANTITIES
 from app.viewer.scene import RobotScene
-from app.viewer.stepper_view import QUANTITY_COLOURS, draw_step, label_text
+from app.viewer.stepper_view import draw_step, label_text
 
 from .conftest import assert_close
 
@@ -72,13 +73,13 @@ def test_draw_step_puts_the_arrow_at_the_anchor_along_the_vector(server, rid):
             v, w = np.asarray(cur["vector"]), np.asarray(eq["vector_world"])
             if np.linalg.norm(w) > 1e-9:
                 assert v @ w / (np.linalg.norm(v) * np.linalg.norm(w)) > 1 - 1e-9, "same direction"
-            assert cur["colour"] == QUANTITY_COLOURS[eq["quantity"]]
+            assert cur["colour"] == QUANTITIES[eq["quantity"]].colour
             assert cur["label"] == label_text(eq)
             # earlier results of the same pass are kept, faint; nothing of the other pass
             earlier = [k for k, e in enumerate(eqs) if e["pass"] == eq["pass"] and k < step]
             assert {f"step-{k}" for k in earlier} | {f"step-{step}"} == set(drawn)
             for k in earlier:
-                assert snap["trace"][f"step-{k}"]["colour"] != QUANTITY_COLOURS[eqs[k]["quantity"]]
+                assert snap["trace"][f"step-{k}"]["colour"] != QUANTITIES[eqs[k]["quantity"]].colour
             link = eq["index"] if eq["pass"] == "forward" else eq["index"] + 1
             assert snap["highlight"] is None or snap["highlight"]["link"] == link
     finally:

@@ -20,10 +20,6 @@ from app.notation import QUANTITIES, symbol_plain, unit
 
 from .colors import faint
 
-#: Kept only while app/api/sessions.py (H2's) and tests/test_stepper.py in git still import it; the
-#: colours are the notation table's (``QUANTITIES[key].colour``): read them there.
-QUANTITY_COLOURS = {k: q.colour for k, q in QUANTITIES.items()}
-
 
 def label_text(eq: dict) -> str:
     """A plain-text label such as '¹v̇₁ = (1.899, 9.872, 0) m/s²' (viser labels cannot render TeX)."""
