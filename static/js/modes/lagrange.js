@@ -310,24 +310,21 @@ class LagrangeMode {
     const source = `${lhs} = ${rhs}`;
     const math = el("div", { class: `lg-math${small ? " small" : ""}`, dataset: { lgMath: key } });
     tex(math, forDisplay(source), { display: true });
-    const copy = el("button", { type: "button", class: "btn small-btn lg-copy", dataset: { lgCopy: key, i18n: "lg.copy" }, text: t("lg.copy"), onclick: async () => {
-      const ok = await copyText(source);
-      this.api.toast(t(ok ? "lg.copied" : "lg.copy_failed"));
-    } });
-    copy.dataset.latex = source;
-    const lab = label ? el("div", { class: "lg-label" }, label) : el("div", { class: "lg-label" });
-    return el("div", { class: "lg-row" }, lab, math, copy);
+    return el("div", { class: "lg-row" }, el("div", { class: "lg-label" }, label || ""), math, this.copyButton(key, source));
+  }
+
+  /** "Copy LaTeX": the expression's own LaTeX (not the display variant) to the clipboard. */
+  copyButton(key, source) {
+    return el("button", {
+      type: "button", class: "btn small-btn lg-copy", dataset: { lgCopy: key, i18n: "lg.copy", latex: source }, text: t("lg.copy"),
+      onclick: async () => this.api.toast(t((await copyText(source)) ? "lg.copied" : "lg.copy_failed")),
+    });
   }
 
   fixedRow(label, source, key) {
     const math = el("div", { class: "lg-math", dataset: { lgMath: key } });
     tex(math, source, { display: true });
-    const copy = el("button", { type: "button", class: "btn small-btn lg-copy", dataset: { lgCopy: key, i18n: "lg.copy" }, text: t("lg.copy"), onclick: async () => {
-      const ok = await copyText(source);
-      this.api.toast(t(ok ? "lg.copied" : "lg.copy_failed"));
-    } });
-    copy.dataset.latex = source;
-    return el("div", { class: "lg-row" }, el("div", { class: "lg-label" }, label || ""), math, copy);
+    return el("div", { class: "lg-row" }, el("div", { class: "lg-label" }, label || ""), math, this.copyButton(key, source));
   }
 
   section(key, ...rows) {

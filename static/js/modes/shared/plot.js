@@ -9,7 +9,7 @@
 // data-count (finite points of the series in the visible window, as handed to uPlot), data-last (the
 // newest value), data-min / data-max (over the visible window); LogPlot items also data-markers.
 
-import { el } from "./dom.js";
+import { el, int } from "./dom.js";
 
 const SCRIPT = "/static/vendor/uplot/uPlot.iife.min.js";
 const STYLE = "/static/vendor/uplot/uPlot.min.css";
@@ -47,6 +47,14 @@ function tickText(v, step) {
   if (a !== 0 && (a >= 1e5 || a < 1e-3)) s = v.toExponential(1);
   else s = v.toFixed(Math.max(0, Math.min(6, -Math.floor(Math.log10(step || 1) + 1e-9))));
   return s.replace("-", MINUS);
+}
+
+/** A y axis wide enough for its longest tick label (uPlot's `size` hook; 11 px font). */
+function ySize(u, values, axisIdx, cycleNum) {
+  const axis = u.axes[axisIdx];
+  if (cycleNum > 1) return axis._size; // settled: keep it (uPlot recomputes until the size is stable)
+  const longest = Math.max(1, ...(values || []).map((v) => String(v).length));
+  return Math.ceil(longest * 6.6) + 18;
 }
 
 function axis(th, extra = {}) {
@@ -100,8 +108,9 @@ function watchSize(node, fn) {
  * (targets). Samples older than the window (plus a margin) are dropped; time going back clears it.
  */
 export class TimePlot {
-  constructor(container, { series = [], unit = "", window: span = 10, title = "" } = {}) {
+  constructor(container, { series = [], unit = "", window: span = 10, title = "", minSpan = 0 } = {}) {
     this.window = span;
+    this.minSpan = minSpan; // the smallest y span shown, in the plot's unit
     this.unit = unit;
     this.series = [];
     this.data = []; // [{t, v: {key: value}}]
@@ -141,7 +150,7 @@ export class TimePlot {
           axis(th, {
             label: () => (this.unit ? `[${this.unit}]` : ""),
             labelSize: 14,
-            size: 44,
+            size: ySize,
             values: (u, vals) => vals.map((v) => tickText(v, vals.length > 1 ? Math.abs(vals[1] - vals[0]) : 1)),
           }),
         ],
@@ -163,8 +172,9 @@ export class TimePlot {
     }
   }
 
-  setUnit(unit) {
+  setUnit(unit, minSpan = this.minSpan) {
     this.unit = unit;
+    this.minSpan = minSpan;
     this.schedule();
   }
 
@@ -247,7 +257,7 @@ export class TimePlot {
     }
     if (!Number.isFinite(lo)) [lo, hi] = [-1, 1];
     // a flat signal gets a small band around it, so rounding noise does not fill the plot
-    const minSpan = Math.max(Math.abs(lo), Math.abs(hi)) * 0.02 || 1e-3;
+    const minSpan = Math.max(this.minSpan, Math.max(Math.abs(lo), Math.abs(hi)) * 0.02) || 1e-3;
     if (hi - lo < minSpan) {
       const mid = (hi + lo) / 2;
       [lo, hi] = [mid - minSpan / 2, mid + minSpan / 2];
@@ -329,20 +339,25 @@ export class LogPlot {
         width: Math.max(240, this.chart.clientWidth || 640),
         height: Math.max(160, this.chart.clientHeight || 360),
         legend: { show: false },
-        cursor: { drag: { x: false, y: false }, points: { size: 8 } },
+        cursor: { y: false, drag: { x: false, y: false }, points: { size: 9 } },
         padding: [12, 14, 0, 0],
         scales: { x: { time: false }, y: { distr: 3, log: 10 } },
         axes: [
-          axis(th, { label: xLabel, labelSize: 22, font: `12px ${th.font}`, labelFont: `600 12.5px ${th.font}`, incrs: [1], values: (u, v) => v.map(String) }),
+          axis(th, { label: xLabel, labelSize: 20, size: 30, font: `12px ${th.font}`, labelFont: `600 12.5px ${th.font}`, incrs: [1], values: (u, v) => v.map(String) }),
           axis(th, {
             label: yLabel,
             labelSize: 22,
             size: 58,
             font: `12px ${th.font}`,
             labelFont: `600 12.5px ${th.font}`,
+            // one tick and grid line per decade (uPlot's default also labels 2…9 × 10ᵏ: unreadable)
+            splits: (u, i, min, max) => {
+              const out = [];
+              for (let e = Math.floor(Math.log10(min)); e <= Math.ceil(Math.log10(max)); e++) if (10 ** e >= min * 0.999 && 10 ** e <= max * 1.001) out.push(10 ** e);
+              return out;
+            },
             values: (u, vals) => vals.map((v) => {
               const e = Math.round(Math.log10(v));
-              if (Math.abs(v - 10 ** e) > 1e-9 * v) return "";
               return e <= 3 ? String(10 ** e) : `10${String(e).replace(/\d/g, (c) => SUPERSCRIPT[c])}`;
             }),
           }),
@@ -375,7 +390,7 @@ export class LogPlot {
     if (!this.cols) return;
     this.series.forEach((s, k) => {
       const v = idx == null ? null : this.cols[k + 1][idx];
-      this.legend.item(s.key).value.textContent = v == null ? "" : `n = ${this.cols[0][idx]}: ${Math.round(v)}`;
+      this.legend.item(s.key).value.textContent = v == null ? "" : `n = ${this.cols[0][idx]}: ${int(v)}`;
     });
   }
 
