@@ -15,7 +15,7 @@ import numpy as np
 from app.dynamics import inertia
 from app.dynamics.chain import frame_poses, rot_z
 from app.dynamics.library import builtin_robot
-from app.explain.ne_steps import explain
+from app.explain.equations import explain
 from app.dynamics.newton_euler import newton_euler
 
 from .exercises import ExerciseError, Field, Instance, Mistake
@@ -438,7 +438,7 @@ def neighbour_vectors(inst: Instance, rng, params: dict) -> None:
     st["q"][1] = float(_deg(rng, -150, 150, 15, nonzero=True))
     _state_vars(inst, robot, st)
     tr = newton_euler(robot, st["q"], st["qd"], st["qdd"])
-    R12, u12 = tr.R[1], tr.u_next[1]
+    R12, u12 = tr.R_i_ip1[1], tr.u_next[1]
     u_c2 = robot.links[1].u_c
     u_c_in1 = u12 + R12 @ u_c2
     inst.vars.update(
@@ -545,7 +545,7 @@ def _trace_vars(inst: Instance, robot, tr, st: dict) -> None:
     vd0 = base_acceleration(robot, st["gravity"])
     inst.vars["vd0"] = Quantity(vd0, "m/s²")
     for i in range(n):
-        R, u = tr.R[i], tr.u_next[i]
+        R, u = tr.R_i_ip1[i], tr.u_next[i]
         e = robot.joints[i].axis
         w_prev = tr.forward[i - 1, 0] if i else np.zeros(3)
         wd_prev = tr.forward[i - 1, 1] if i else np.zeros(3)
@@ -607,7 +607,7 @@ def ne_steps(inst: Instance, rng, params: dict) -> None:
             f.mistakes.append(Mistake(ne_quantity(flipped, robot, s)[0], "mis.gravity_sign"))
         if pas == "backward" and qty == "n":
             i = int(idx)
-            last = np.cross(tr.u_next[i], tr.R[i] @ tr.backward[i + 1, 0])
+            last = np.cross(tr.u_next[i], tr.R_i_ip1[i] @ tr.backward[i + 1, 0])
             if np.any(np.abs(last) > 1e-9):
                 f.mistakes.append(Mistake(value - last, "mis.moment_last_term"))
         if pas == "forward" and qty == "omegad" and robot.joints[int(idx) - 1].type == "revolute":
@@ -615,7 +615,7 @@ def ne_steps(inst: Instance, rng, params: dict) -> None:
             w_prev = tr.forward[i - 2, 0] if i > 1 else np.zeros(3)
             coupling = np.cross(w_prev, st["qd"][i - 1] * robot.joints[i - 1].axis)
             if np.any(np.abs(coupling) > 1e-9):
-                f.mistakes.append(Mistake(value - tr.R[i - 1].T @ coupling, "mis.omegad_coupling"))
+                f.mistakes.append(Mistake(value - tr.R_i_ip1[i - 1].T @ coupling, "mis.omegad_coupling"))
     inst.stepper = lambda step: lab_url(robot, st, extra={"mode": "ne", "step": step})
 
 

@@ -173,7 +173,7 @@ def _joint_index(spec: Spec, robot, key: str = "joint") -> int | None:
 
 def parse_step(step: str, dof: int, source: str = "") -> tuple[str, str, int]:
     """``forward.vd.1`` → ("forward", "vd", 1), checked against the robot's number of joints."""
-    from app.dynamics.newton_euler import BACKWARD_QUANTITIES, FORWARD_QUANTITIES
+    from app.notation import BACKWARD as BACKWARD_QUANTITIES, FORWARD as FORWARD_QUANTITIES
 
     try:
         pas, qty, idx = step.split(".")
@@ -189,15 +189,15 @@ def parse_step(step: str, dof: int, source: str = "") -> tuple[str, str, int]:
 
 def ne_quantity(trace, robot, step: str) -> tuple[np.ndarray | float, str]:
     """The value and SI unit of one stepper step in a :class:`~app.dynamics.newton_euler.Trace`."""
-    from app.dynamics.newton_euler import FORWARD_QUANTITIES, UNITS
+    from app.notation import FORWARD as FORWARD_QUANTITIES, unit
 
     pas, qty, index = parse_step(step, robot.dof)
     if pas == "forward":
-        return trace.forward[index - 1, FORWARD_QUANTITIES.index(qty)].copy(), UNITS[qty]
+        return trace.forward[index - 1, FORWARD_QUANTITIES.index(qty)].copy(), unit(qty)
     if qty == "tau":
         return float(trace.tau[index]), joint_unit(robot, index, "N·m", "N")
     k = 0 if qty == "f" else 1
-    return trace.backward[index, k].copy(), UNITS[qty]
+    return trace.backward[index, k].copy(), unit(qty)
 
 
 @lru_cache(maxsize=256)
@@ -285,7 +285,7 @@ def _ne(spec: Spec) -> Quantity:
 
 
 def _ne_tex(spec: Spec) -> Quantity:
-    from app.explain.ne_steps import explain
+    from app.explain.equations import explain
 
     robot = _robot(spec)
     st = state(spec, robot)
