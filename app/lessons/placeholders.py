@@ -173,7 +173,7 @@ def _joint_index(spec: Spec, robot, key: str = "joint") -> int | None:
 
 def parse_step(step: str, dof: int, source: str = "") -> tuple[str, str, int]:
     """``forward.vd.1`` → ("forward", "vd", 1), checked against the robot's number of joints."""
-    from app.notation import BACKWARD as BACKWARD_QUANTITIES, FORWARD as FORWARD_QUANTITIES
+    from app.dynamics.newton_euler import BACKWARD_QUANTITIES, FORWARD_QUANTITIES
 
     try:
         pas, qty, idx = step.split(".")
@@ -189,15 +189,15 @@ def parse_step(step: str, dof: int, source: str = "") -> tuple[str, str, int]:
 
 def ne_quantity(trace, robot, step: str) -> tuple[np.ndarray | float, str]:
     """The value and SI unit of one stepper step in a :class:`~app.dynamics.newton_euler.Trace`."""
-    from app.notation import FORWARD as FORWARD_QUANTITIES, unit
+    from app.dynamics.newton_euler import FORWARD_QUANTITIES, UNITS
 
     pas, qty, index = parse_step(step, robot.dof)
     if pas == "forward":
-        return trace.forward[index - 1, FORWARD_QUANTITIES.index(qty)].copy(), unit(qty)
+        return trace.forward[index - 1, FORWARD_QUANTITIES.index(qty)].copy(), UNITS[qty]
     if qty == "tau":
         return float(trace.tau[index]), joint_unit(robot, index, "N·m", "N")
     k = 0 if qty == "f" else 1
-    return trace.backward[index, k].copy(), unit(qty)
+    return trace.backward[index, k].copy(), UNITS[qty]
 
 
 @lru_cache(maxsize=256)
@@ -285,7 +285,7 @@ def _ne(spec: Spec) -> Quantity:
 
 
 def _ne_tex(spec: Spec) -> Quantity:
-    from app.explain.equations import explain
+    from app.explain.ne_steps import explain
 
     robot = _robot(spec)
     st = state(spec, robot)
@@ -341,7 +341,9 @@ def _lagrange_tex(spec: Spec) -> Quantity:
     robot = _robot(spec)
     model = lag.derive(robot, symbolic=spec.get("symbolic") == "1")
     what = spec.get("what", "M")
-    tex = model.latex()
+    from app.explain.lagrange_tex import latex  # (this file imports its dynamics lazily)
+
+    tex = latex(model)
     if what not in tex:
         raise PlaceholderError(f"{{{{{spec.source}}}}}: what= must be one of {', '.join(sorted(tex))}")
     return Quantity(tex[what], kind="tex")
