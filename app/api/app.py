@@ -18,6 +18,7 @@ from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
 from . import routes_lessons, routes_methods, routes_robots, routes_sessions
+from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
 from .sessions import SessionManager
 from .settings import Settings
@@ -118,6 +119,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description="Dynamics of robot manipulators, live: τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇, "
         "the lecture's Newton–Euler with its trace, and the direct problem. SI units.",
         lifespan=lifespan,
+        # responses are validated against each route's response_model, then written by orjson
+        default_response_class=JSON,
     )
     app.state.settings = settings
     app.state.registry = RobotRegistry(settings.max_user_robots)

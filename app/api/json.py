@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 import orjson
-from fastapi.responses import Response
+from fastapi.responses import JSONResponse
 
 OPTIONS = orjson.OPT_SERIALIZE_NUMPY
 
@@ -14,8 +14,8 @@ def dumps(content: Any) -> bytes:
     return orjson.dumps(content, option=OPTIONS)
 
 
-class JSON(Response):
-    media_type = "application/json"
+class JSON(JSONResponse):
+    """The app's JSON response (a JSONResponse, so OpenAPI documents the route's model as JSON)."""
 
     def render(self, content: Any) -> bytes:
         return dumps(content)

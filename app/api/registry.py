@@ -46,16 +46,23 @@ class RobotRegistry:
                 return robot
         raise UnknownRobot(robot_id)
 
-    def add(self, *, urdf: str | None = None, dh: dict | None = None, tip: str | None = None,
-            locked: dict[str, float] | None = None) -> Robot:
+    def add(
+        self,
+        *,
+        urdf: str | None = None,
+        dh: dict | None = None,
+        tip: str | None = None,
+        locked: dict[str, float] | None = None,
+    ) -> Robot:
         """Build a user robot from URDF text (the chain root → ``tip``, ``locked`` joints held at the
         given values) or a DH table; raises ModelError with a message."""
         if (urdf is None) == (dh is None):
             raise ModelError("send exactly one of 'urdf' (URDF text) or 'dh' (a DH table)")
         rid = "user-" + secrets.token_hex(6)
         if urdf is not None:
-            robot = robot_from_urdf(rid, xml=urdf, package_dirs=[str(example_robot_data_share())],
-                                    tip=tip, lock_joints=locked)
+            robot = robot_from_urdf(
+                rid, xml=urdf, package_dirs=[str(example_robot_data_share())], tip=tip, lock_joints=locked
+            )
         elif tip is not None or locked:
             raise ModelError("'tip' and 'locked' apply to a URDF only")
         else:

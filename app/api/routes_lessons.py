@@ -17,7 +17,17 @@ from pydantic import BaseModel, Field
 from app.lessons import content, exercises, render, widgets
 from app.lessons.exercises import SEED_RE
 
-from .json import JSON
+from .responses import (
+    CheckResult,
+    CuboidResponse,
+    ExerciseView,
+    GeometryResponse,
+    LessonSummary,
+    LessonView,
+    MassMatrixResponse,
+    WidgetOpCountRow,
+    errors,
+)
 
 router = APIRouter(tags=["lessons"])
 
@@ -77,62 +87,70 @@ def lesson_page(request: Request, lesson_id: str, lang: Annotated[str | None, Qu
 # --- content ---------------------------------------------------------------------------------------------
 
 
-class LessonSummary(BaseModel):
-    id: str
-    title: dict[str, str]
-    teaser: dict[str, str]
-    order: int
-    exercises: list[str]
-
-
-@router.get("/api/lessons", response_model=list[LessonSummary], summary="The lessons, in the lecture's order")
+@router.get(
+    "/api/lessons",
+    response_model=list[LessonSummary],
+    response_model_exclude_unset=True,
+    summary="The lessons, in the lecture's order",
+)
 def list_lessons():
-    return JSON(
-        [
-            {
-                "id": x.id,
-                "title": {"de": x.title.de, "en": x.title.en},
-                "teaser": {"de": x.teaser.de, "en": x.teaser.en},
-                "order": x.order,
-                "exercises": [e.id for e in x.exercises],
-            }
-            for x in content.load_lessons()
-        ]
-    )
+    return [
+        {
+            "id": x.id,
+            "title": {"de": x.title.de, "en": x.title.en},
+            "teaser": {"de": x.teaser.de, "en": x.teaser.en},
+            "order": x.order,
+            "exercises": [e.id for e in x.exercises],
+        }
+        for x in content.load_lessons()
+    ]
 
 
-@router.get("/api/lessons/{lesson_id}", summary="One lesson rendered in one language (HTML, figures)")
+@router.get(
+    "/api/lessons/{lesson_id}",
+    response_model=LessonView,
+    response_model_exclude_unset=True,
+    responses=errors(404, 422),
+    summary="One lesson rendered in one language (HTML, figures)",
+)
 def get_lesson(lesson_id: LessonId, lang: Annotated[Lang, Query()] = "en"):
     lesson = _lesson(lesson_id)
     r = render.render_lesson(lesson, lang)
-    return JSON(
-        {
-            "id": r.id,
-            "lang": lang,
-            "title": r.title,
-            "teaser": r.teaser,
-            "html": r.html,
-            "figures": r.figures,
-            "exercises": [e.id for e in lesson.exercises],
-        }
-    )
+    return {
+        "id": r.id,
+        "lang": lang,
+        "title": r.title,
+        "teaser": r.teaser,
+        "html": r.html,
+        "figures": r.figures,
+        "exercises": [e.id for e in lesson.exercises],
+    }
 
 
 @router.get(
     "/api/lessons/{lesson_id}/exercises",
+    response_model=list[ExerciseView],
+    response_model_exclude_unset=True,
+    responses=errors(404, 422),
     summary="The lesson's exercises drawn from a seed (prompts and fields, no reference values)",
 )
 def list_exercises(lesson_id: LessonId, seed: Seed, lang: Annotated[Lang, Query()] = "en"):
     lesson = _lesson(lesson_id)
-    return JSON([exercises.public_view(exercises.make_instance(s, seed), lang) for s in lesson.exercises])
+    return [exercises.public_view(exercises.make_instance(s, seed), lang) for s in lesson.exercises]
 
 
-@router.get("/api/lessons/{lesson_id}/exercises/{exercise_id}", summary="One exercise drawn from a seed")
+@router.get(
+    "/api/lessons/{lesson_id}/exercises/{exercise_id}",
+    response_model=ExerciseView,
+    response_model_exclude_unset=True,
+    responses=errors(404, 422),
+    summary="One exercise drawn from a seed",
+)
 def get_exercise(
     lesson_id: LessonId, exercise_id: ExerciseId, seed: Seed, lang: Annotated[Lang, Query()] = "en"
 ):
     spec = _spec(_lesson(lesson_id), exercise_id)
-    return JSON(exercises.public_view(exercises.make_instance(spec, seed), lang))
+    return exercises.public_view(exercises.make_instance(spec, seed), lang)
 
 
 class CheckRequest(BaseModel):
@@ -150,14 +168,15 @@ class CheckRequest(BaseModel):
 
 @router.post(
     "/api/lessons/{lesson_id}/exercises/{exercise_id}/check",
+    response_model=CheckResult,
+    response_model_exclude_unset=True,
+    responses=errors(404, 413, 422),
     summary="Check an answer on the server: feedback, hints, and the solution when due",
 )
 def check_exercise(lesson_id: LessonId, exercise_id: ExerciseId, body: CheckRequest):
     spec = _spec(_lesson(lesson_id), exercise_id)
     inst = exercises.make_instance(spec, body.seed)
-    return JSON(
-        exercises.check(inst, body.answer, attempts=body.attempts, give_up=body.give_up, lang=body.lang)
-    )
+    return exercises.check(inst, body.answer, attempts=body.attempts, give_up=body.give_up, lang=body.lang)
 
 
 # --- numbers for the interactive figures ------------------------------------------------------------------
@@ -176,6 +195,9 @@ class CuboidRequest(BaseModel):
 
 @router.post(
     "/api/lessons/widgets/cuboid",
+    response_model=CuboidResponse,
+    response_model_exclude_unset=True,
+    responses=errors(413, 422),
     summary=(
         "The lecture's cuboid: ᴬI (corner), ᶜI (centre), Steiner, principal axes, inertia ellipsoid, "
         "Euler's n_C"
@@ -183,7 +205,7 @@ class CuboidRequest(BaseModel):
 )
 def widget_cuboid(body: CuboidRequest):
     try:
-        return JSON(widgets.cuboid(body.m, body.w, body.l, body.h, body.omega, body.omegad))
+        return widgets.cuboid(body.m, body.w, body.l, body.h, body.omega, body.omegad)
     except ValueError as exc:
         raise HTTPException(422, str(exc)) from None
 
@@ -207,19 +229,34 @@ def _check_len(body: StateBody):
 
 @router.post(
     "/api/lessons/widgets/geometry",
+    response_model=GeometryResponse,
+    response_model_exclude_unset=True,
+    responses=errors(413, 422),
     summary="Neighbouring links: ⁱu_{i+1}, ⁱu_Ci and the warning ⁱ⁺¹_iR·ⁱu_C{i+1} ≠ ⁱ⁺¹u_C{i+1}",
 )
 def widget_geometry(body: StateBody):
     _check_len(body)
-    return JSON(widgets.geometry(body.q, body.robot))
+    return widgets.geometry(body.q, body.robot)
 
 
-@router.post("/api/lessons/widgets/mass-matrix", summary="M(θ), its eigenvalues and e_kin = ½θ̇ᵀMθ̇")
+@router.post(
+    "/api/lessons/widgets/mass-matrix",
+    response_model=MassMatrixResponse,
+    response_model_exclude_unset=True,
+    responses=errors(413, 422),
+    summary="M(θ), its eigenvalues and e_kin = ½θ̇ᵀMθ̇",
+)
 def widget_mass_matrix(body: StateBody):
     _check_len(body)
-    return JSON(widgets.mass_matrix(body.q, body.qd, body.robot))
+    return widgets.mass_matrix(body.q, body.qd, body.robot)
 
 
-@router.get("/api/lessons/widgets/opcounts", summary="The lecture's operation counts for n = 1 … n_max")
+@router.get(
+    "/api/lessons/widgets/opcounts",
+    response_model=list[WidgetOpCountRow],
+    response_model_exclude_unset=True,
+    responses=errors(422),
+    summary="The lecture's operation counts for n = 1 … n_max",
+)
 def widget_opcounts(n_max: Annotated[int, Query(ge=1, le=30)] = 12):
-    return JSON(widgets.opcounts(n_max))
+    return widgets.opcounts(n_max)

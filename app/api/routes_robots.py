@@ -8,18 +8,16 @@ from fastapi import APIRouter, Depends, Path, Query, Request
 from fastapi.responses import PlainTextResponse
 
 from . import service
-from .json import JSON
 from .registry import RobotRegistry, robot_detail
-from .schemas import (
+from .responses import (
     DynamicsResponse,
-    ForwardRequest,
     ForwardResponse,
     RneaResponse,
-    RobotCreate,
     RobotDetail,
     RobotSummary,
-    StateRequest,
+    errors,
 )
+from .schemas import ForwardRequest, RobotCreate, StateRequest
 from .state import State, parse_state
 
 router = APIRouter(prefix="/api/robots", tags=["robots"])
@@ -46,37 +44,57 @@ def _state(robot, body: StateRequest) -> State:
     )
 
 
-@router.get("", response_model=list[RobotSummary], summary="List the built-in robots")
+@router.get(
+    "",
+    response_model=list[RobotSummary],
+    response_model_exclude_unset=True,
+    summary="List the built-in robots",
+)
 def list_robots(registry: Registry):
-    return JSON([registry.get(rid).summary() for rid in registry.builtin_ids])
+    return [registry.get(rid).summary() for rid in registry.builtin_ids]
 
 
-@router.get("/{robot_id}", response_model=RobotDetail, summary="One robot, with its named poses")
+@router.get(
+    "/{robot_id}",
+    response_model=RobotDetail,
+    response_model_exclude_unset=True,
+    responses=errors(404, 422),
+    summary="One robot, with its named poses",
+)
 def get_robot(robot_id: RobotId, registry: Registry):
-    return JSON(robot_detail(registry.get(robot_id)))
+    return robot_detail(registry.get(robot_id))
 
 
 @router.post(
-    "", status_code=201, response_model=RobotDetail, summary="Add a robot from URDF text or a DH table"
+    "",
+    status_code=201,
+    response_model=RobotDetail,
+    response_model_exclude_unset=True,
+    responses=errors(413, 422),
+    summary="Add a robot from URDF text or a DH table",
 )
 def add_robot(body: RobotCreate, registry: Registry):
     robot = registry.add(urdf=body.urdf, dh=body.dh, tip=body.tip, locked=body.locked)
-    return JSON(robot_detail(robot), status_code=201)
+    return robot_detail(robot)
 
 
 @router.post(
     "/{robot_id}/dynamics",
     response_model=DynamicsResponse,
+    response_model_exclude_unset=True,
+    responses=errors(404, 413, 422),
     summary="τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇ (+ tool load) split into its parts, and M(q)",
 )
 def dynamics(robot_id: RobotId, body: StateRequest, registry: Registry):
     robot = registry.get(robot_id)
-    return JSON(service.dynamics(robot, _state(robot, body)))
+    return service.dynamics(robot, _state(robot, body))
 
 
 @router.post(
     "/{robot_id}/rnea",
     response_model=RneaResponse,
+    response_model_exclude_unset=True,
+    responses=errors(404, 413, 422),
     summary="The lecture's Newton–Euler: τ and every step of both passes",
 )
 def rnea(
@@ -88,13 +106,14 @@ def rnea(
     """``detail=equations`` adds every equation (LaTeX, numbers, inputs), the summary against
     pinocchio and, for lecture-2link, the slide's symbolic results."""
     robot = registry.get(robot_id)
-    return JSON(service.rnea(robot, _state(robot, body), equations=detail == "equations"))
+    return service.rnea(robot, _state(robot, body), equations=detail == "equations")
 
 
 @router.post(
     "/{robot_id}/rnea/export",
     summary="The Newton–Euler trace as CSV, JSON or a LaTeX table",
     response_class=PlainTextResponse,
+    responses=errors(404, 413, 422),
 )
 def rnea_export(
     robot_id: RobotId,
@@ -115,10 +134,10 @@ def rnea_export(
 @router.post(
     "/{robot_id}/forward-dynamics",
     response_model=ForwardResponse,
+    response_model_exclude_unset=True,
+    responses=errors(404, 413, 422),
     summary="The direct problem: q̈ from q, q̇ and τ",
 )
 def forward_dynamics(robot_id: RobotId, body: ForwardRequest, registry: Registry):
     robot = registry.get(robot_id)
-    return JSON(
-        service.forward(robot, body.q, body.qd, body.tau, gravity=body.gravity, friction=body.friction)
-    )
+    return service.forward(robot, body.q, body.qd, body.tau, gravity=body.gravity, friction=body.friction)

@@ -11,10 +11,11 @@ from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisco
 
 from app.dynamics import limits
 
-from .json import JSON, dumps
+from .json import dumps
 from .modes import MODES
 from .registry import robot_detail
-from .schemas import SessionCreate, SessionInfo
+from .responses import SceneSnapshot, SessionInfo, errors
+from .schemas import SessionCreate
 from .viewer_host import origin_allowed
 
 router = APIRouter(prefix="/api/sessions", tags=["sessions"])
@@ -31,37 +32,47 @@ DRAW_LIMITER = anyio.CapacityLimiter(1)
 TICK_INTERVAL = 1 / 30
 
 
-@router.post("", status_code=201, response_model=SessionInfo, summary="Open a lab session")
+@router.post(
+    "",
+    status_code=201,
+    response_model=SessionInfo,
+    response_model_exclude_unset=True,
+    responses=errors(404, 413, 422, 429),
+    summary="Open a lab session",
+)
 def create_session(body: SessionCreate, request: Request):
     robot = request.app.state.registry.get(body.robot)
     try:
         s = request.app.state.sessions.create(robot)
     except OverflowError as exc:
         raise HTTPException(429, str(exc)) from None
-    return JSON(
-        {
-            "session": s.sid,
-            "robot": robot_detail(robot),
-            "viewer": f"/viser/s/{s.sid}/",
-            "ws": f"/api/sessions/{s.sid}/ws",
-            "limits": limits.as_dict(),
-        },
-        status_code=201,
-    )
+    return {
+        "session": s.sid,
+        "robot": robot_detail(robot),
+        "viewer": f"/viser/s/{s.sid}/",
+        "ws": f"/api/sessions/{s.sid}/ws",
+        "limits": limits.as_dict(),
+    }
 
 
-@router.delete("/{sid}", status_code=204, summary="Close a lab session")
+@router.delete("/{sid}", status_code=204, responses=errors(404), summary="Close a lab session")
 def delete_session(sid: str, request: Request):
     if not request.app.state.sessions.remove(sid):
         raise HTTPException(404, f"unknown session '{sid}'")
 
 
-@router.get("/{sid}/scene", summary="The viewer's overlay state (for tests and tools)")
+@router.get(
+    "/{sid}/scene",
+    response_model=SceneSnapshot,
+    response_model_exclude_unset=True,
+    responses=errors(404),
+    summary="The viewer's overlay state (for tests and tools)",
+)
 def scene(sid: str, request: Request):
     s = request.app.state.sessions.get(sid)
     if s is None:
         raise HTTPException(404, f"unknown session '{sid}'")
-    return JSON(s.scene_snapshot())
+    return s.scene_snapshot()
 
 
 @router.websocket("/{sid}/ws")

@@ -1,8 +1,8 @@
-"""pydantic request/response schemas of the HTTP API (kept apart from the domain objects)."""
+"""pydantic models of the HTTP API's request bodies (responses: :mod:`app.api.responses`)."""
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -46,67 +46,13 @@ class RobotCreate(BaseModel):
     urdf: Annotated[str, Field(max_length=2_000_000)] | None = None
     dh: dict[str, Any] | None = None
     tip: Annotated[str, Field(max_length=200)] | None = Field(
-        None, description="URDF: the tip link of the chain (default: a tool-named link or the longest chain)")
+        None, description="URDF: the tip link of the chain (default: a tool-named link or the longest chain)"
+    )
     locked: Annotated[dict[str, float], Field(max_length=200)] | None = Field(
-        None, description="URDF: joints to lock and their values (rad or m); joints off the chain lock at 0")
-
-
-class JointInfo(BaseModel):
-    name: str
-    type: Literal["revolute", "prismatic"]
-    lower: float
-    upper: float
-
-
-class RobotSummary(BaseModel):
-    id: str
-    name: str
-    dof: int
-    joints: list[JointInfo]
-
-
-class RobotDetail(RobotSummary):
-    poses: dict[str, list[float]]
-    gravity: list[float]
-    friction: list[float]
-    notes: list[str] = []
-    warnings: list[str] = []
-
-
-class DynamicsResponse(BaseModel):
-    """τ = inertial + coriolis + gravity + friction + tool (N·m or N per joint); M(q)."""
-
-    tau: list[float]
-    inertial: list[float]
-    coriolis: list[float]
-    gravity: list[float]
-    friction: list[float]
-    tool: list[float]
-    mass_matrix: list[list[float]]
-
-
-class RneaStep(BaseModel):
-    pass_: Literal["forward", "backward"] = Field(alias="pass")
-    index: int
-    quantities: dict[str, list[float] | float]
-
-
-class RneaResponse(BaseModel):
-    tau: list[float]
-    steps: list[RneaStep]
-
-
-class ForwardResponse(BaseModel):
-    qdd: list[float]
+        None, description="URDF: joints to lock and their values (rad or m); joints off the chain lock at 0"
+    )
 
 
 class SessionCreate(BaseModel):
     model_config = ConfigDict(extra="forbid")
     robot: Annotated[str, Field(max_length=100)]
-
-
-class SessionInfo(BaseModel):
-    session: str
-    robot: dict[str, Any]
-    viewer: str
-    ws: str
