@@ -11,10 +11,6 @@ import { jointSymbol } from "../joints.js";
 import { tex } from "../math.js";
 import { t, getLang } from "../i18n.js";
 
-export function unitOf(joint) {
-  return joint.type === "prismatic" ? "N" : "N·m";
-}
-
 export class NumbersPanel {
   /** `notation`: the notation table (js/notation.js): part order, colours, TeX, labels. */
   constructor({ table, bars, heat, heatLegend }, robot, notation) {
@@ -94,7 +90,7 @@ export class NumbersPanel {
       }
       const tu = tr.insertCell();
       tu.className = "unit";
-      tu.textContent = unitOf(joint);
+      tu.textContent = this.notation.unit("tau", joint.type === "prismatic");
     });
   }
 
@@ -217,6 +213,7 @@ export class NumbersPanel {
     const bw = Math.min(22, (gw * 0.82) / k);
     for (let i = 0; i < n; i++) {
       const gx = ml + i * gw + (gw - bw * k) / 2;
+      const unit = this.notation.unit("tau", this.robot.joints[i].type === "prismatic");
       if (i > 0) out.push(`<line class="sep" x1="${ml + i * gw}" x2="${ml + i * gw}" y1="${mt}" y2="${mt + plotH}"/>`);
       parts.forEach((p, b) => {
         const v = (msg[this.notation.MESSAGE_KEY[p]] || [])[i] ?? 0;
@@ -225,7 +222,7 @@ export class NumbersPanel {
         const h = Math.max(Math.abs(yv - y0), 0.75);
         out.push(
           `<rect class="bar" data-bar="${p}" data-joint="${i}" x="${(gx + b * bw + 0.5).toFixed(2)}" y="${top.toFixed(2)}" ` +
-            `width="${Math.max(bw - 1.5, 1).toFixed(2)}" height="${h.toFixed(2)}" fill="${this.color(p)}"><title>${p} ${i + 1}: ${fmt(v)} ${unitOf(this.robot.joints[i])}</title></rect>`,
+            `width="${Math.max(bw - 1.5, 1).toFixed(2)}" height="${h.toFixed(2)}" fill="${this.color(p)}"><title>${p} ${i + 1}: ${fmt(v)} ${unit}</title></rect>`,
         );
       });
       const j = this.robot.joints[i];

@@ -338,7 +338,7 @@ export class Stepper {
     const last = p === this.steps.length - 1;
     const wasHidden = u.summary.hidden;
     u.summary.hidden = !last;
-    if (last) renderSummary(u, this.summary, this.eqs, this.api.robot.joints || [], t, lang);
+    if (last) renderSummary(u, this.summary, this.eqs, this.api.robot.joints || [], this.N, t, lang);
 
     fitEquations(u, this.eqs[this.step]);
     if (last && wasHidden && !u.summary.hidden) {

@@ -5,6 +5,7 @@
 import { el } from "../../shared/dom.js";
 import { texEl } from "./dom.js";
 import { fmt4, sci, texRow } from "../steps.js";
+import { jointSymbol } from "../../../joints.js";
 
 const SUMMARY_TOL = 1e-9;
 const EXAMPLE_TOL = 1e-9;
@@ -65,8 +66,11 @@ export function renderNotes(u, e, t, lang) {
   u.note.hidden = !e.slide_note;
 }
 
-/** τ of the recursion next to pinocchio's (`sm` = the server's summary), per joint, with the verdict. */
-export function renderSummary(u, sm, eqs, joints, t, lang) {
+/**
+ * τ of the recursion next to pinocchio's (`sm` = the server's summary), per joint, with the verdict;
+ * `N` the notation table (units).
+ */
+export function renderSummary(u, sm, eqs, joints, N, t, lang) {
   if (!sm) {
     u.summary.hidden = true;
     return;
@@ -76,11 +80,11 @@ export function renderSummary(u, sm, eqs, joints, t, lang) {
     el(
       "tr",
       { "data-joint": String(i) },
-      el("th", { scope: "row", text: `${i + 1}` }, el("span", { class: "jtype", text: joints[i]?.type === "prismatic" ? "P" : "R" })),
+      el("th", { scope: "row", text: `${i + 1}` }, el("span", { class: "jtype", text: jointSymbol(joints[i]?.type) })),
       cell(v, fmt4(v), "ne-tau-rec"),
       cell(sm.tau_pinocchio[i], fmt4(sm.tau_pinocchio[i]), "ne-tau-pin"),
       cell(sm.difference[i], sci(sm.difference[i]), "ne-tau-diff"),
-      el("td", { class: "unit", text: joints[i]?.type === "prismatic" ? "N" : "N·m" }),
+      el("td", { class: "unit", text: N.unit("tau", joints[i]?.type === "prismatic") }),
     ),
   );
   const ok = sm.max_abs_difference <= SUMMARY_TOL;
