@@ -30,8 +30,20 @@ def receive(ws, kind):
 def test_pendulum_falls_and_conserves_energy(client):
     info = client.post("/api/sessions", json={"robot": "pendulum"}).json()
     with client.websocket_connect(info["ws"]) as ws:
-        ws.send_text(json.dumps({"type": "sim", "seq": 1, "action": "configure", "q": [0.3], "qd": [0.0],
-                                 "source": {"kind": "zero"}, "dt": 0.001, "friction_on": False}))
+        ws.send_text(
+            json.dumps(
+                {
+                    "type": "sim",
+                    "seq": 1,
+                    "action": "configure",
+                    "q": [0.3],
+                    "qd": [0.0],
+                    "source": {"kind": "zero"},
+                    "dt": 0.001,
+                    "friction_on": False,
+                }
+            )
+        )
         first = receive(ws, "sim")
         assert first["type"] == "sim" and first["playing"] is False and first["t"] == 0
         ws.send_text(json.dumps({"type": "sim", "seq": 2, "action": "start"}))
@@ -52,8 +64,18 @@ def test_pendulum_falls_and_conserves_energy(client):
 def test_gravity_compensation_floats(client):
     info = client.post("/api/sessions", json={"robot": "planar-3r"}).json()
     with client.websocket_connect(info["ws"]) as ws:
-        ws.send_text(json.dumps({"type": "sim", "seq": 1, "action": "configure", "q": [0.3, 0.2, -0.1],
-                                 "qd": [0, 0, 0], "source": {"kind": "gravity"}}))
+        ws.send_text(
+            json.dumps(
+                {
+                    "type": "sim",
+                    "seq": 1,
+                    "action": "configure",
+                    "q": [0.3, 0.2, -0.1],
+                    "qd": [0, 0, 0],
+                    "source": {"kind": "gravity"},
+                }
+            )
+        )
         receive(ws, "sim")
         ws.send_text(json.dumps({"type": "sim", "seq": 2, "action": "start"}))
         receive(ws, "sim")
