@@ -16,7 +16,7 @@ from app.api.settings import Settings
 from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
 from app.dynamics.newton_euler import newton_euler
-from app.lessons import content, placeholders, render, ui
+from app.lessons import content, placeholder_kinds, placeholder_spec, placeholders, render, ui
 from app.lessons.markdown import MarkdownError, Renderer
 
 LESSON_IDS = [
@@ -230,7 +230,7 @@ def test_placeholders_compute_and_convert():
         "tau:lecture-2link:q=9,9",
         "inertia:cuboid_corner:m=1:w=1:l=1",
     ):
-        with pytest.raises(placeholders.PlaceholderError):
+        with pytest.raises(placeholder_spec.PlaceholderError):
             placeholders.evaluate(bad)
 
 
@@ -259,7 +259,7 @@ def test_no_result_is_typed_into_a_lesson():
 def test_lagrange_part_says_when_the_module_is_missing(monkeypatch):
     lesson = content.get_lesson("lagrange")
     html = render.render_lesson(lesson, "en").html
-    if placeholders.lagrange_module() is not None:
+    if placeholder_kinds.lagrange_module() is not None:
         tau_ne = decompose(
             builtin_robot("lecture-2link"), np.radians([30, 45]), np.array([1.0, -1.0]), np.array([1.0, 2.0])
         ).tau
@@ -267,7 +267,7 @@ def test_lagrange_part_says_when_the_module_is_missing(monkeypatch):
         values = re.findall(r"\\left\(([-\d.]+),\\ ([-\d.]+)\\right\)\\,\\mathrm\{N\\,m\}", html)
         assert len(values) == 2 and values[0] == values[1], "Lagrange and Newton–Euler agree in the text"
         assert float(values[0][0]) == pytest.approx(tau_ne[0], rel=1e-3)
-    monkeypatch.setattr(placeholders, "lagrange_module", lambda: None)
+    monkeypatch.setattr(placeholder_kinds, "lagrange_module", lambda: None)
     html = render.render_lesson(lesson, "de").html
     assert 'data-requires="lagrange"' in html and "entsteht gerade" in html
 

@@ -14,7 +14,7 @@ from app.api import create_app
 from app.api.settings import Settings
 from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
-from app.lessons import content, exercises
+from app.lessons import content, exercise_types, exercises
 from app.lessons.units import FAMILIES, AnswerError, to_si
 
 SPECS = [s for lesson in content.load_lessons() for s in lesson.exercises]
@@ -33,7 +33,7 @@ def _value_text(x: float, lang: str = "en") -> str:
 
 
 def answer_for(
-    inst: exercises.Instance,
+    inst: exercise_types.Instance,
     *,
     scale: float = 1.0,
     unit: str | None = None,
@@ -147,7 +147,7 @@ def test_hints_then_the_solution(spec):
     assert r["solution"] and not r["correct"]
 
 
-def _spec(lesson: str, exercise: str) -> exercises.ExerciseSpec:
+def _spec(lesson: str, exercise: str) -> exercise_types.ExerciseSpec:
     return content.get_lesson(lesson).exercise(exercise)
 
 

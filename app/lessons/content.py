@@ -20,7 +20,8 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .exercises import ExerciseError, ExerciseSpec, Text
+from .exercise_types import ExerciseError, ExerciseSpec, Text
+from .generators import GENERATORS
 
 LESSONS_DIR = Path(__file__).resolve().parents[2] / "lessons"
 LANGS = ("de", "en")
@@ -85,7 +86,7 @@ def load_lesson(folder: Path) -> Lesson:
     for lang in LANGS:
         headers[lang], bodies[lang] = _read_md(folder / f"{lang}.md")
     try:
-        exercises = tuple(ExerciseSpec.from_toml(lid, e) for e in data.get("exercises", []))
+        exercises = tuple(ExerciseSpec.from_toml(lid, e, GENERATORS) for e in data.get("exercises", []))
     except ExerciseError as exc:
         raise LessonError(f"{toml_path}: {exc}") from None
     ids = [e.id for e in exercises]

@@ -8,7 +8,7 @@
 * :func:`euler_moment` — Euler's equation for one body, n_C = ᶜI·ω̇ + ω × ᶜI·ω (the same line as in
   :mod:`app.dynamics.newton_euler`; the tests check the two agree),
 * :func:`lecture_operation_counts` — the lecture's multiplication/addition counts ("Effizienz der
-  Ansätze").
+  Ansätze") from :mod:`app.dynamics.opcounts`, under the lessons' names.
 
 Units: m, m/s, m/s², rad, rad/s, rad/s², kg·m², N·m.
 """
@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from app.dynamics.chain import rot_z
+from app.dynamics.opcounts import lecture_lagrange, lecture_newton_euler
 
 
 def moving_frame_terms(*, phi: float, omega: float, omegad: float, q_b, v_b, a_b, a_origin) -> dict:
@@ -58,8 +59,9 @@ def euler_moment(I_c, omega, omegad) -> np.ndarray:
 
 
 def lecture_operation_counts(n: int) -> dict[str, int]:
-    """The lecture's counts for n joints: Newton–Euler 126n − 99 multiplications, 106n − 92 additions;
-    Lagrange 32n⁴ + 86n³ + 171n² + 53n − 128 and 25n⁴ + 66n³ + 129n² + 42n − 96.
+    """The lecture's counts for n joints (the formulas are :func:`app.dynamics.opcounts.lecture_newton_euler`
+    and :func:`~app.dynamics.opcounts.lecture_lagrange`) under the names the lessons use: ``ne_mul``,
+    ``ne_add``, ``lagrange_mul``, ``lagrange_add``.
 
     >>> lecture_operation_counts(6)["lagrange_mul"] // lecture_operation_counts(6)["ne_mul"]
     101
@@ -67,9 +69,10 @@ def lecture_operation_counts(n: int) -> dict[str, int]:
     n = int(n)
     if n < 1:
         raise ValueError(f"n (number of joints) must be ≥ 1, got {n}")
+    ne, lagrange = lecture_newton_euler(n), lecture_lagrange(n)
     return {
-        "ne_mul": 126 * n - 99,
-        "ne_add": 106 * n - 92,
-        "lagrange_mul": 32 * n**4 + 86 * n**3 + 171 * n**2 + 53 * n - 128,
-        "lagrange_add": 25 * n**4 + 66 * n**3 + 129 * n**2 + 42 * n - 96,
+        "ne_mul": ne["mul"],
+        "ne_add": ne["add"],
+        "lagrange_mul": lagrange["mul"],
+        "lagrange_add": lagrange["add"],
     }

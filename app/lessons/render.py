@@ -18,11 +18,14 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import ui
+from app.dynamics.library import builtin_robot
+
+from . import placeholder_kinds, ui
 from .content import Lesson, load_lessons
 from .markdown import Renderer
-from .placeholders import PlaceholderError, Spec, lab_url, parse_step, state
-from .placeholders import parse as parse_placeholder
+from .placeholder_spec import PlaceholderError, Spec, parse_step, state
+from .placeholder_spec import parse as parse_placeholder
+from .placeholders import lab_url
 from .placeholders import render as render_placeholder
 
 STATIC_LESSONS = Path(__file__).resolve().parents[2] / "static" / "lessons"
@@ -49,8 +52,6 @@ def _figure(kind: str, args: dict[str, str], caption: str, lang: str, figures: l
     label = ui.t("page.figure", lang, n=n)
     cap = f'<figcaption><span class="fig-n">{label}</span> {caption}</figcaption>' if caption else ""
     if kind in ("lab", "stepper"):
-        from app.dynamics.library import builtin_robot
-
         if "state" in args:  # state=lecture-2link:qdeg=30,45:qd=1,-1 (placeholder syntax, e.g. from a macro)
             st_spec = parse_placeholder("state:" + args.pop("state"))
             args = {**st_spec.opts, **args, "robot": st_spec.args[0] if st_spec.args else "lecture-2link"}
@@ -119,9 +120,7 @@ def render_body(
             module = next(iter(args), "")
             if module != "lagrange":
                 raise RenderError(f"'::: requires {module}': only 'lagrange' is known")
-            from .placeholders import lagrange_module
-
-            if lagrange_module() is not None:
+            if placeholder_kinds.lagrange_module() is not None:
                 return inner
             return (
                 f'<aside class="box box-note pending" data-requires="{module}">'
@@ -141,9 +140,11 @@ def render_body(
         raise RenderError(f"unknown block '::: {kind}' ({', '.join(('figure', *BOXES))})")
 
     def skip(kind: str, args: dict[str, str]) -> bool:
-        from .placeholders import lagrange_module
-
-        return kind == "requires" and next(iter(args), "") == "lagrange" and lagrange_module() is None
+        return (
+            kind == "requires"
+            and next(iter(args), "") == "lagrange"
+            and placeholder_kinds.lagrange_module() is None
+        )
 
     renderer = Renderer(lambda s, mode: render_placeholder(s, mode, lang=lang), block, skip)
     return renderer.render(markdown_text)

@@ -1,0 +1,49 @@
+"""Exercise generators: draw parameters from ``rng`` and compute the reference with :mod:`app.dynamics`.
+
+Each generator fills an :class:`~app.lessons.exercise_types.Instance`: ``vars`` (the values its texts
+show through ``{{v:name}}``), ``fields`` (what the student enters, with reference values in SI and typical
+mistakes) or ``options``/``correct`` for choice and ordering exercises. A lesson's ``lesson.toml`` names
+its generator by the key of :data:`GENERATORS`, the one table of them; the generators live in one module
+per lesson topic.
+
+>>> sorted(GENERATORS)[:4]
+['choice', 'cuboid_entry', 'cuboid_tensor', 'direct_problem']
+"""
+
+from __future__ import annotations
+
+from . import choice, comparison, dynamic_model, inertia, lagrange, moving_frames, newton_euler
+from .common import Generator
+
+#: generator name (as in lesson.toml) → function(instance, rng, params)
+GENERATORS: dict[str, Generator] = {
+    fn.__name__: fn
+    for fn in (
+        # choice and ordering from the TOML
+        choice.choice,
+        choice.ordering,
+        # lesson 1: the dynamic model
+        dynamic_model.tau_part,
+        dynamic_model.dominant_part,
+        dynamic_model.direct_problem,
+        # lessons 2 and 4: moving frames, neighbouring links
+        moving_frames.moving_point,
+        moving_frames.neighbour_vectors,
+        moving_frames.u_next,
+        # lessons 3 and 5: inertia, Euler's equation
+        inertia.cuboid_tensor,
+        inertia.cuboid_entry,
+        inertia.steiner_tensor,
+        inertia.principal_plate,
+        inertia.euler_cuboid,
+        # lessons 6 and 7: Newton–Euler
+        newton_euler.ne_steps,
+        # lesson 8: Lagrange
+        lagrange.kinetic_energy,
+        lagrange.mass_matrix,
+        lagrange.potential_energy,
+        # lesson 9: comparison
+        comparison.opcount,
+        comparison.opcount_ratio,
+    )
+}
