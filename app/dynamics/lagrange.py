@@ -189,7 +189,8 @@ class LagrangeModel:
 # derivation
 
 
-def _check_robot(robot: Robot) -> None:
+def check_supported(robot: Robot) -> None:
+    """Raise :class:`LagrangeUnsupported` (a ValueError) unless ``robot`` is a DH robot with ≤ 3 joints."""
     if robot.source != "dh" or not robot.dh:
         raise LagrangeUnsupported(
             f"robot '{robot.id}' is a {robot.source.upper()} robot; the symbolic Lagrange derivation "
@@ -402,11 +403,6 @@ class _Cache:
 _CACHE = _Cache()
 
 
-def check_supported(robot: Robot) -> None:
-    """Raise :class:`LagrangeUnsupported` (a ValueError) unless ``robot`` is a DH robot with ≤ 3 joints."""
-    _check_robot(robot)
-
-
 def derive(
     robot: Robot, *, gravity: Sequence[float] | None = None, symbolic: bool = False, cache: bool = True
 ) -> LagrangeModel:
@@ -416,7 +412,7 @@ def derive(
     ``symbolic=True`` keeps a_i, d_i, m_i and g as symbols (see the module docstring).
     Raises :class:`LagrangeUnsupported` for URDF robots and robots with more than three joints.
     """
-    _check_robot(robot)
+    check_supported(robot)
     g = robot.gravity if gravity is None else np.asarray(gravity, dtype=float)
     if g.shape != (3,) or not np.all(np.isfinite(g)):
         raise ValueError(f"gravity must be 3 finite numbers (m/s²), got {gravity!r}")
