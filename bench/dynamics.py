@@ -6,8 +6,10 @@ teaching Newton–Euler returning τ and its trace arrays, the same plus the tra
 τ only, and the JSON encoding of a full event (orjson, and the stdlib for comparison).
 
 The guard (issue 9): the teaching Newton–Euler with its trace arrays must stay within
-:data:`GUARD_RATIO` × ``pin.rnea`` for :data:`GUARD_ROBOT`; the last line says PASS or FAIL, and the
-exit status is 1 on FAIL.
+:data:`GUARD_RATIO` × ``pin.rnea`` for :data:`GUARD_ROBOT`. The table's ratios are medians and move with
+the machine's load, so the guard is measured on its own (:func:`guard_ratio`): the two calls in
+alternating rounds, best round of each, which a busy machine disturbs least. The last line says PASS
+or FAIL, and the exit status is 1 on FAIL.
 """
 
 from __future__ import annotations
@@ -52,6 +54,36 @@ def per_call(fn, min_time: float = 0.3) -> float:
     return float(np.median(rounds))
 
 
+def _round(fn, n: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(n):
+        fn()
+    return (time.perf_counter() - t0) / n
+
+
+def guard_ratio(rid: str = GUARD_ROBOT, rounds: int = 41, n: int = 2000) -> tuple[float, float, float]:
+    """(ratio, s per NE call, s per pin.rnea call): best of ``rounds`` alternating rounds of ``n`` calls."""
+    robot = builtin_robot(rid)
+    rng = np.random.default_rng(0)
+    q = rng.uniform(robot.lower, robot.upper)
+    qd, qdd = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
+    model = robot.pin_model
+    data = model.createData()
+
+    def ne():
+        return newton_euler(robot, q, qd, qdd)
+
+    def rnea():
+        return pin.rnea(model, data, q, qd, qdd)
+
+    ne(), rnea()
+    t_ne = t_pin = float("inf")
+    for _ in range(rounds):
+        t_pin = min(t_pin, _round(rnea, n))
+        t_ne = min(t_ne, _round(ne, n))
+    return t_ne / t_pin, t_ne, t_pin
+
+
 def bench_robot(rid: str) -> list[tuple[str, float]]:
     robot = builtin_robot(rid)
     rng = np.random.default_rng(0)
@@ -81,7 +113,6 @@ def bench_robot(rid: str) -> list[tuple[str, float]]:
 
 def main() -> int:
     print(f"pinocchio {pin.__version__}; µs per call (median of 5 rounds); ratio to pin.rnea")
-    guard: float | None = None
     for rid in ("panda", "puma560"):
         try:
             rows = bench_robot(rid)
@@ -92,13 +123,16 @@ def main() -> int:
         print(f"\n{rid} ({builtin_robot(rid).dof} joints)")
         for name, t in rows:
             print(f"  {name:48s} {t * 1e6:9.2f} µs  {t / base:7.1f}×")
-            if rid == GUARD_ROBOT and name == GUARD_ROW:
-                guard = t / base
-    if guard is None:
-        print(f"\nFAIL: no '{GUARD_ROW}' figure for {GUARD_ROBOT}")
+    try:
+        ratio, t_ne, t_pin = guard_ratio()
+    except KeyError:
+        print(f"\nFAIL: {GUARD_ROBOT} is not in the library")
         return 1
-    verdict = "PASS" if guard <= GUARD_RATIO else "FAIL"
-    print(f"\n{verdict}: {GUARD_ROW} for {GUARD_ROBOT} is {guard:.1f}× pin.rnea (guard ≤ {GUARD_RATIO:g}×)")
+    verdict = "PASS" if ratio <= GUARD_RATIO else "FAIL"
+    print(
+        f"\n{verdict}: {GUARD_ROW} for {GUARD_ROBOT} is {ratio:.1f}× pin.rnea (best rounds: "
+        f"{t_ne * 1e6:.2f} µs vs {t_pin * 1e6:.2f} µs; guard ≤ {GUARD_RATIO:g}×)"
+    )
     return 0 if verdict == "PASS" else 1
 
 
