@@ -18,40 +18,13 @@ import pinocchio as pin
 import pytest
 
 from app.dynamics.chain import frame_poses
-from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
 from app.notation import PART_ORDER, PARTS
 from app.viewer import overlays as ov
 
+from .viewer_robots import ROBOTS, rpr_robot
+
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def rpr_robot():
-    return robot_from_dh(
-        {
-            "id": "test-overlays-rpr",
-            "gravity": [0.0, 0.0, -9.81],
-            "links": [
-                {"joint": "revolute", "d": 0.4, "alpha_deg": -90.0, "mass": 2.0, "com": [0.0, 0.1, 0.0]},
-                {
-                    "joint": "prismatic",
-                    "d": 0.2,
-                    "lower": 0.0,
-                    "upper": 0.5,
-                    "mass": 1.0,
-                    "com": [0, 0, -0.1],
-                },
-                {"joint": "revolute", "a": 0.3, "mass": 0.5, "com": [-0.15, 0.0, 0.0]},
-            ],
-        }
-    )
-
-
-ROBOTS = {
-    "lecture-2link": lambda: builtin_robot("lecture-2link"),
-    "rpr": rpr_robot,
-    "panda": lambda: builtin_robot("panda"),
-}
 
 
 @pytest.fixture(scope="module", params=list(ROBOTS))

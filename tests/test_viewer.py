@@ -16,7 +16,6 @@ import viser
 
 from app.dynamics.chain import frame_poses
 from app.dynamics.decomposition import decompose
-from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
 from app.notation import NOTATION_JSON, PART_ORDER
 from app.viewer.colors import PART_COLORS
@@ -24,38 +23,9 @@ from app.viewer.geometry import robot_pieces
 from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX
 from app.viewer.scene import RobotScene
 
+from .viewer_robots import ROBOTS, rpr_robot
+
 ALL = {"parts": list(PART_ORDER), "frames": True, "vectors": True}
-
-
-def rpr_robot():
-    """A DH robot with a prismatic joint in the middle (R-P-R), built here so the test owns it."""
-    return robot_from_dh(
-        {
-            "id": "test-rpr",
-            "gravity": [0.0, 0.0, -9.81],
-            "links": [
-                {"joint": "revolute", "d": 0.4, "alpha_deg": -90.0, "mass": 2.0, "com": [0.0, 0.1, 0.0]},
-                {
-                    "joint": "prismatic",
-                    "d": 0.2,
-                    "lower": 0.0,
-                    "upper": 0.5,
-                    "mass": 1.0,
-                    "com": [0.0, 0.0, -0.1],
-                    "friction": 3.0,
-                },
-                {"joint": "revolute", "a": 0.3, "mass": 0.5, "com": [-0.15, 0.0, 0.0]},
-            ],
-            "poses": {"mid": [0.3, 0.25, -0.4]},
-        }
-    )
-
-
-ROBOTS = {
-    "lecture-2link": lambda: builtin_robot("lecture-2link"),
-    "test-rpr": rpr_robot,
-    "panda": lambda: builtin_robot("panda"),
-}
 
 
 @pytest.fixture(scope="module")
