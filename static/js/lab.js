@@ -412,8 +412,8 @@ function buildPartChecks() {
     const sw = document.createElement("span");
     sw.className = "swatch";
     const text = document.createElement("span");
-    text.dataset.i18n = `part.${part}`;
-    text.textContent = t(`part.${part}`);
+    text.className = "part-name";
+    text.dataset.partName = part;
     label.append(input, sw, text);
     input.addEventListener("change", () => {
       lab.state.parts = order.filter((p) => box.querySelector(`[data-part-toggle="${p}"]`).checked);
@@ -433,6 +433,13 @@ function buildPartChecks() {
       lab.state[key] = el.checked;
       send();
     });
+  }
+}
+
+/** The part switches' names in the current language (notation.json parts[].name). */
+function relabelPartChecks() {
+  for (const el of document.querySelectorAll("#part-checks [data-part-name]")) {
+    el.textContent = lab.notation.parts[el.dataset.partName].name[getLang()];
   }
 }
 
@@ -463,6 +470,7 @@ function onLangChange() {
   lab.controls.relabel();
   lab.numbers.relabel();
   renderLegend();
+  relabelPartChecks();
   relabelToolLegend();
   setConn($("#conn").dataset.state);
   if (lab.serverError) showServerError(lab.serverError.detail);
@@ -559,6 +567,7 @@ async function main() {
   buildUnits();
   buildModelToggles();
   buildPartChecks();
+  relabelPartChecks();
   renderLegend();
   applyI18n();
   window.addEventListener("robodyn:lang", onLangChange);

@@ -9,15 +9,6 @@ import { t } from "../i18n.js";
 
 const $ = (sel) => document.querySelector(sel);
 
-/** The torque parts in the shape of the former parts.json (api.partsDef, deprecated: use api.notation). */
-function partsDefOf(notation) {
-  const labels = {};
-  for (const lang of ["de", "en"]) {
-    labels[lang] = Object.fromEntries(notation.PART_ORDER.map((p) => [p, notation.partLabel(p, lang)]));
-  }
-  return { order: notation.PART_ORDER.slice(), colors: { ...notation.COLOURS }, labels };
-}
-
 /**
  * The modes of one lab page. `host` is what the lab gives them:
  * {robot(), state(), session(), notation, connection(), sendMode(msg) → seq, stateFields(),
@@ -28,7 +19,6 @@ export function createModes(host) {
   const stateListeners = new Set();
   const connListeners = new Set();
   const modules = new Map();
-  const partsDef = partsDefOf(host.notation);
   let current = "live";
 
   const subscribe = (set, cb) => {
@@ -49,9 +39,6 @@ export function createModes(host) {
     },
     get notation() {
       return host.notation;
-    },
-    get partsDef() {
-      return partsDef;
     },
     get mode() {
       return current;

@@ -9,7 +9,7 @@
 import { fmt } from "../format.js";
 import { jointSymbol } from "../joints.js";
 import { tex } from "../math.js";
-import { t, getLang } from "../i18n.js";
+import { getLang } from "../i18n.js";
 
 export class NumbersPanel {
   /** `notation`: the notation table (js/notation.js): part order, colours, TeX, labels. */
@@ -135,9 +135,10 @@ export class NumbersPanel {
     const lang = getLang();
     for (const part of this.order) {
       const th = this.headCells[part];
-      th.querySelector(".label").textContent = t(`part.short.${part}`);
+      const def = this.notation.parts[part];
+      th.querySelector(".label").textContent = def.short[lang];
       tex(th.querySelector(".part-tex"), this.notation.partTex(part));
-      th.title = `${t(`part.${part}`)}: ${this.notation.partLabel(part, lang)}`;
+      th.title = `${def.name[lang]}: ${this.notation.partLabel(part, lang)}`;
     }
     if (this.last) this.update(this.last, this.drawn);
   }
