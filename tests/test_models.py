@@ -117,7 +117,7 @@ def test_urdf_without_inertial_names_the_link():
     end = xml.index("</link>", start)
     xml = xml[:start] + '<link name="l2">' + xml[end:]
     with pytest.raises(ModelError, match=r"joint 'j2' \(joint 2\) moves no mass.*'l2'"):
-        robot_from_urdf("t", xml=xml)
+        robot_from_urdf("t", xml=xml, tip="l2")
 
 
 def test_a_triangle_inequality_violation_is_a_warning_and_continuous_joints_load():

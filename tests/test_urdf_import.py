@@ -5,6 +5,7 @@ sweep over every URDF that example-robot-data ships. pinocchio on the full model
 from __future__ import annotations
 
 import glob
+import re
 import time
 from pathlib import Path
 
@@ -112,35 +113,50 @@ def test_a_joint_that_moves_no_mass_is_refused_naming_it():
     start = xml.index('<link name="l3">')
     xml = xml[:start] + '<link name="l3"/>' + xml[xml.index("</link>", start) + len("</link>") :]
     with pytest.raises(ModelError, match=r"joint 'j2' \(joint 2\) moves no mass"):
-        robot_from_urdf("t", xml=xml, with_visuals=False)
+        robot_from_urdf("t", xml=xml, with_visuals=False, tip="l3")
 
 
 # --- the sweep ------------------------------------------------------------------------------------
 
 
-def test_every_example_robot_data_urdf_loads_or_is_refused_clearly():
-    """Every shipped URDF through the loader the API calls (robot_from_urdf; meshes are not loaded here
-    to keep the sweep fast — the API path with meshes is covered below): never an exception other than
-    a ModelError with a clear message, never slow; ≥ 60 load, each equal to pinocchio to 1e-9."""
+def test_every_example_robot_data_urdf_loads_or_is_refused_clearly(monkeypatch):
+    """Every shipped URDF through POST /api/robots: a 201 or a 422 with a clear message, never a 5xx,
+    never a hang; at least 60 load, and each loaded robot equals pinocchio's full model (locked joints at
+    their values) to 1e-9 at seeded random states. pinocchio's reading of the mesh files is switched off
+    here to keep the sweep short (a minute of the two cores otherwise); mesh references are still
+    resolved and checked, and the API test below loads a robot with its meshes."""
+    from app.api import registry as registry_module
+
+    def without_meshes(*args, **kw):
+        return robot_from_urdf(*args, **kw, with_visuals=False)
+
+    monkeypatch.setattr(registry_module, "robot_from_urdf", without_meshes)
     assert len(ERD_FILES) >= 60
+    client = TestClient(create_app(Settings(viewer=False)), raise_server_exceptions=False)
+    registry = client.app.state.registry
     loaded, refused = [], {}
     for k, path in enumerate(ERD_FILES):
         xml = Path(path).read_text()
         t0 = time.perf_counter()
-        try:
-            robot = robot_from_urdf(f"erd{k}", xml=xml, package_dirs=[str(SHARE)], with_visuals=False)
-        except ModelError as exc:
-            refused[path] = str(exc)
+        r = client.post("/api/robots", json={"urdf": xml})
+        assert time.perf_counter() - t0 < 10.0, path
+        assert r.status_code in (201, 422), (path, r.status_code, r.text)
+        if r.status_code == 422:
+            refused[path] = r.json()["detail"]
             continue
-        finally:
-            assert time.perf_counter() - t0 < 10.0, path
+        robot = registry.get(r.json()["id"])
+        if "file://" not in xml:  # their package:// meshes all resolve inside example-robot-data
+            assert not [w for w in robot.meta["warnings"] if "mesh" in w], path
         gap = oracle_gap(robot, xml, states=2, seed=k)
         assert gap < 1e-9, (path, gap)
         loaded.append(path)
     for path, msg in refused.items():
-        assert 20 < len(msg) < 400 and "/" not in msg.replace("'/", "").split("'")[0], (path, msg)
-        assert "site-packages" not in msg and ".cpp" not in msg, (path, msg)
+        assert isinstance(msg, str) and 20 < len(msg) < 400, (path, msg)
+        assert not re.search(
+            r"/(usr|home|work|tmp|opt|root|project)/|site-packages|\.cpp|line \d+ in", msg
+        ), msg
     assert len(loaded) >= 60, refused
+    print(f"\n{len(loaded)} of {len(ERD_FILES)} load; refused: {refused}")
 
 
 def test_the_api_loads_a_tree_with_meshes_and_says_what_it_chose():
@@ -241,4 +257,6 @@ def test_a_massless_tip_is_refused_naming_its_joint():
     start = xml.index('<link name="l3">')
     xml = xml[:start] + '<link name="l3"/>' + xml[xml.index("</link>", start) + len("</link>") :]
     with pytest.raises(ModelError, match=r"joint 'j3' \(joint 3\) moves no mass.*'l3'"):
-        robot_from_urdf("t", xml=xml, with_visuals=False)
+        robot_from_urdf("t", xml=xml, with_visuals=False, tip="l3")
+    robot = robot_from_urdf("t", xml=xml, with_visuals=False)  # by default the chain stops before it
+    assert robot.meta["tip"] == "l2" and robot.dof == 2

@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 import re
 import sys
+import threading
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -39,6 +40,11 @@ def example_robot_data_share() -> Path:
                 return cand
     raise ModelError("the example-robot-data package is not installed (pip install example-robot-data)")
 
+
+#: One mesh loader for all robots: a mesh file is read once and shared by every reference to it (the
+#: files lie inside the app's robot folders, so the cache is bounded); the lock serialises its use.
+_MESH_LOADER = pin.coal.CachedMeshLoader() if hasattr(pin, "coal") else None
+_MESH_LOCK = threading.Lock()
 
 _UNIT = {"X": (1.0, 0.0, 0.0), "Y": (0.0, 1.0, 0.0), "Z": (0.0, 0.0, 1.0)}
 
@@ -208,9 +214,11 @@ def robot_from_urdf(
     visual = None
     if with_visuals:
         try:
-            visual = pin.buildGeomFromUrdfString(
-                model, plan.xml, pin.GeometryType.VISUAL, package_dirs=list(package_dirs)
-            )
+            with _MESH_LOCK:
+                visual = pin.buildGeomFromUrdfString(
+                    model, plan.xml, pin.GeometryType.VISUAL, package_dirs=list(package_dirs),
+                    mesh_loader=_MESH_LOADER,
+                )
         except Exception as exc:
             plan.warnings.append(f"the robot is shown without meshes: {_pin_message(exc)}")
     ids, q0 = [], pin.neutral(model)

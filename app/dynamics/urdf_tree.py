@@ -198,16 +198,53 @@ def _path_to(link: str, parent_of) -> list[str]:
     return out[::-1]
 
 
-def _default_tip(link_by, parent_of, joint_by, counts_as_moving) -> str:
+def _has_mass(link: StdET.Element) -> bool:
+    inertial = link.find("inertial")
+    if inertial is None:
+        return False
+    mass = inertial.find("mass")
+    values = [mass.get("value", "0") if mass is not None else "0"]
+    ie = inertial.find("inertia")
+    values += [ie.get(k, "0") for k in ("ixx", "iyy", "izz")] if ie is not None else []
+    try:
+        return any(float(v) > 0 for v in values)
+    except ValueError:
+        return True  # let the checks name the bad number
+
+
+def _default_tip(link_by, parent_of, children, counts_as_moving) -> str:
+    """A tool-named link with the most moving joints before it, else the end of the longest chain;
+    chains whose last moving joint carries no mass at all (M(q) would be singular) are passed over."""
+
     def dof(ln):
         return sum(1 for j in _path_to(ln, parent_of) if counts_as_moving(j))
 
     def depth(ln):
         return len(_path_to(ln, parent_of))
 
-    tools = [ln for ln in link_by if _tokens(ln) & TOOL_WORDS and dof(ln) > 0]
-    pool = tools or list(link_by)
-    return max(pool, key=lambda ln: (dof(ln), depth(ln)))
+    def subtree_has_mass(ln):
+        todo, seen = [ln], set()
+        while todo:
+            cur = todo.pop()
+            if cur in seen:
+                continue
+            seen.add(cur)
+            if _has_mass(link_by[cur]):
+                return True
+            todo.extend(child for _, child in children.get(cur, []))
+        return False
+
+    def sound(ln):
+        moving = [j for j in _path_to(ln, parent_of) if counts_as_moving(j)]
+        return bool(moving) and subtree_has_mass(_child_of(moving[-1], parent_of))
+
+    candidates = [ln for ln in link_by if sound(ln)] or list(link_by)
+    tools = [ln for ln in candidates if _tokens(ln) & TOOL_WORDS]
+    return max(tools or candidates, key=lambda ln: (dof(ln), depth(ln)))
+
+
+def _child_of(jname: str, parent_of) -> str:
+    return next(child for child, (j, _) in parent_of.items() if j == jname)
 
 
 def _limit(joint: StdET.Element, jname: str, jtype: str, notes: list[str]) -> tuple[float, float]:
@@ -350,7 +387,7 @@ def prepare_urdf(
             "the URDF has no movable joint (revolute, continuous or prismatic) that is not locked"
         )
     if tip is None:
-        tip = _default_tip(link_by, parent_of, joint_by, free)
+        tip = _default_tip(link_by, parent_of, children, free)
     elif tip not in link_by:
         raise ModelError(f"tip link '{tip}' is not a <link> of the URDF")
     path = _path_to(tip, parent_of)
