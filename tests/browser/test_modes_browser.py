@@ -53,6 +53,16 @@ def chart_points(page, plot: str) -> int:
     return int(page.locator(f'[data-plot="{plot}"] .tplot-chart').get_attribute("data-points"))
 
 
+def wait_points(page, plot: str, n: int) -> None:
+    """At least n samples in the plot (the server sends ~30 frames a second, fewer on a busy machine)."""
+    page.wait_for_function(
+        "([p, n]) => Number(document.querySelector(`[data-plot='${p}'] .tplot-chart`).dataset.points) >= n",
+        arg=[plot, n],
+        polling=50,
+        timeout=10_000,
+    )
+
+
 def sim_actions(page) -> list[dict]:
     """Record the sim messages the page sends on its websocket (read the list later)."""
     sent: list[dict] = []
@@ -104,12 +114,7 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
 
     # the three plots show data (~30 frames a second; fewer when the machine is busy)
     for plot in ("q", "tau", "energy"):
-        page.wait_for_function(
-            "p => Number(document.querySelector(`[data-plot='${p}'] .tplot-chart`).dataset.points) >= 15",
-            arg=plot,
-            polling=50,
-            timeout=10_000,
-        )
+        wait_points(page, plot, 15)
     page.wait_for_function(
         '() => Number(document.querySelector(\'[data-plot="energy"] [data-series="total"]\')'
         "?.dataset.count) >= 15",
@@ -162,6 +167,21 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
     value_euler = float(drift.get_attribute("data-value"))
     assert value_euler > value and value_euler < 0.2
 
+    # the page's angle unit switched to rad while running: q(t) is redrawn in rad, history included
+    page.click('#units-switch [data-units="rad"]')
+    page.wait_for_function(
+        '() => Number(document.querySelector(\'[data-plot="q"] [data-series="q0"]\').dataset.min) > -3.3',
+        polling=50,
+        timeout=5_000,
+    )
+    assert -math.pi - 0.01 < series_attr(page, "q", "q0", "data-min") < -1.5, "the swing, in rad"
+    page.click('#units-switch [data-units="deg"]')
+    page.wait_for_function(
+        '() => Number(document.querySelector(\'[data-plot="q"] [data-series="q0"]\').dataset.min) < -90',
+        polling=50,
+        timeout=5_000,
+    )
+
     # paused, the slider shows the simulation's last state (the legend's value of q₁, in degrees)
     page.click('[data-sim-action="pause"]')
     sim_ready(page)
@@ -180,7 +200,7 @@ def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
     assert page.locator('[data-sim-setting="friction_on"]').is_checked()
     page.click('[data-sim-action="play"]')
     wait_sim_time(page, 1.2)
-    assert chart_points(page, "q") >= 10
+    wait_points(page, "q", 10)
     # τ = g(θ) from rest: nothing moves
     for got, want in zip(q_sliders(page, 3), q0, strict=True):
         assert abs(got - want) < 1e-7

@@ -74,6 +74,7 @@ class SimMode {
     this.unsub = [];
     this.invalid = new Map();
     this.status = "ready";
+    this.N = notation;
     this.plots = new SimPlots(this.robot, notation, () => api.state.units);
     this.energy = new EnergyBalance();
     this.pickDefaultTarget();
@@ -313,7 +314,8 @@ class SimMode {
   }
 
   onPageState(state) {
-    // the page sent a state: a slider moved, a pose was picked, a switch or an overlay changed
+    // the page sent a state: a slider moved, a pose was picked, a switch, an overlay or the unit changed
+    if (state.units !== this.plots.shownUnits) this.plots.redrawQ();
     const qChanged = !sameArray(state.q, this.shown.q) || !sameArray(state.qd, this.shown.qd);
     const s = this.settings;
     const fields = {};

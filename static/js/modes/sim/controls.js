@@ -117,7 +117,7 @@ export function buildConstant(m) {
     m.constFields[i] = fieldEl;
     const symbol = el("span", { class: "sym" });
     tex(symbol, `\\tau_{${i + 1}}`);
-    return el("div", { class: "sim-const-row" }, symbol, slider, fieldEl, el("span", { class: "unit", text: pris ? "N" : "N·m" }));
+    return el("div", { class: "sim-const-row" }, symbol, slider, fieldEl, el("span", { class: "unit", text: m.N.unit("tau", pris) }));
   });
   const fromG = el("button", { type: "button", class: "btn small-btn", dataset: { simAction: "from-g", i18nTitle: "sim.const.from_g_title" }, title: t("sim.const.from_g_title"),
     onclick: () => m.constFromGravity() }, tr("span", "sim.const.from_g", t));

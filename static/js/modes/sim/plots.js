@@ -1,6 +1,7 @@
 // The simulation's three time plots (shared/plot.js on uPlot): joint values q(t) with the target as
-// dashed lines, the torque parts of (8.1) at one chosen joint, and the energies. The torque samples of
-// every joint are kept (the last ~11 s), so choosing another joint redraws its history at once.
+// dashed lines, the torque parts of (8.1) at one chosen joint, and the energies. The samples of every
+// joint are kept (the last ~11 s), so choosing another joint or the other angle unit (° / rad) redraws
+// the history at once.
 //
 // Test hooks: [data-plot="q"|"tau"|"energy"] hold the plots (see shared/plot.js for theirs).
 
@@ -34,7 +35,8 @@ export class SimPlots {
     this.N = notation;
     this.units = units;
     this.tauJoint = 0;
-    this.history = []; // [{t, applied, parts}] of every joint, to redraw another joint
+    this.shownUnits = units();
+    this.history = []; // [{t, q, applied, parts}] of every joint, to redraw another joint or unit
     this.bodies = {
       q: el("div", { class: "tplot", dataset: { plot: "q" } }),
       tau: el("div", { class: "tplot", dataset: { plot: "tau" } }),
@@ -45,8 +47,7 @@ export class SimPlots {
   /** Create the plots once their containers are in the page (uPlot measures them). */
   mount() {
     // the smallest y spans: a pose held still (or a flat energy) shows as a line, not as noise
-    const qSpan = this.units() !== "rad" ? 1 : 0.02;
-    this.q = new TimePlot(this.bodies.q, { series: this.qSeries(), unit: this.qUnit(), title: t("sim.plot.q"), minSpan: qSpan });
+    this.q = new TimePlot(this.bodies.q, { series: this.qSeries(), unit: this.qUnit(), title: t("sim.plot.q"), minSpan: this.qSpan() });
     this.tau = new TimePlot(this.bodies.tau, { series: this.tauSeries(), unit: this.tauUnit(), title: t("sim.plot.tau"), minSpan: 0.02 });
     this.energy = new TimePlot(this.bodies.energy, { series: this.energySeries(), unit: "J", title: t("sim.plot.energy"), minSpan: 0.02 });
   }
@@ -70,8 +71,12 @@ export class SimPlots {
     return rev && pris ? `${a} · m` : rev ? a : "m";
   }
 
+  qSpan() {
+    return this.units() !== "rad" ? 1 : 0.02;
+  }
+
   tauUnit() {
-    return this.isRevolute(this.tauJoint) ? "N·m" : "N";
+    return this.N.unit("tau", !this.isRevolute(this.tauJoint));
   }
 
   qSeries() {
@@ -94,6 +99,7 @@ export class SimPlots {
 
   /** Dashed target lines (a control law's q_d), or none. */
   setTarget(targetQ) {
+    this.targetQ = targetQ;
     this.q.setRefLines(targetQ ? targetQ.map((v, i) => ({ y: this.qDisplay(i, v), color: JOINT_COLOURS[i % JOINT_COLOURS.length] })) : []);
   }
 
@@ -116,20 +122,34 @@ export class SimPlots {
   /** A sample of the server (`sim` or `sim_frame`): t in s, q, τ and its parts, energies in J. */
   push(msg) {
     const tS = msg.t;
+    if (this.units() !== this.shownUnits) this.redrawQ();
+    this.pushQ(tS, msg.q);
+    const last = this.history[this.history.length - 1];
+    if (last && tS < last.t) this.history = [];
+    this.history.push({ t: tS, q: msg.q, applied: msg.tau_applied, parts: msg.parts });
+    while (this.history.length && this.history[0].t < tS - 11) this.history.shift();
+    this.tau.push(tS, this.tauValues(this.history[this.history.length - 1], this.tauJoint), (v) => fixed(v, 3));
+    const e = msg.energies;
+    this.energy.push(tS, { kinetic: e.kinetic, potential: e.potential, total: e.total, friction_loss: e.friction_loss, work_in: e.work_in }, (v) => fixed(v, 3));
+  }
+
+  pushQ(tS, q) {
     const qv = {};
-    msg.q.forEach((v, i) => (qv[`q${i}`] = this.qDisplay(i, v)));
+    q.forEach((v, i) => (qv[`q${i}`] = this.qDisplay(i, v)));
     const deg = this.units() !== "rad";
     this.q.push(tS, qv, (v, key) => {
       const i = Number(key.slice(1));
       return this.isRevolute(i) && deg ? `${fixed(v, 1)}°` : `${fixed(v, 3)} ${this.isRevolute(i) ? "rad" : "m"}`;
     });
-    const last = this.history[this.history.length - 1];
-    if (last && tS < last.t) this.history = [];
-    this.history.push({ t: tS, applied: msg.tau_applied, parts: msg.parts });
-    while (this.history.length && this.history[0].t < tS - 11) this.history.shift();
-    this.tau.push(tS, this.tauValues(this.history[this.history.length - 1], this.tauJoint), (v) => fixed(v, 3));
-    const e = msg.energies;
-    this.energy.push(tS, { kinetic: e.kinetic, potential: e.potential, total: e.total, friction_loss: e.friction_loss, work_in: e.work_in }, (v) => fixed(v, 3));
+  }
+
+  /** The page's angle unit changed: q(t) again in the new unit (the target lines too). */
+  redrawQ(targetQ = this.targetQ) {
+    this.shownUnits = this.units();
+    this.q.setUnit(this.qUnit(), this.qSpan());
+    this.q.clear();
+    for (const h of this.history) this.pushQ(h.t, h.q);
+    this.setTarget(targetQ);
   }
 
   /** Show the torque parts of joint j (its whole kept history). */
