@@ -17,6 +17,8 @@ from fastapi.testclient import TestClient
 from app.api import create_app
 from app.api.settings import Settings
 from app.dynamics.chain import ModelError
+from app.dynamics.decomposition import mass_matrix
+from app.dynamics.newton_euler import newton_euler
 from app.dynamics.urdf import example_robot_data_share, robot_from_urdf
 from tests.urdf_oracle import oracle_gap
 
@@ -260,3 +262,53 @@ def test_a_massless_tip_is_refused_naming_its_joint():
         robot_from_urdf("t", xml=xml, with_visuals=False, tip="l3")
     robot = robot_from_urdf("t", xml=xml, with_visuals=False)  # by default the chain stops before it
     assert robot.meta["tip"] == "l2" and robot.dof == 2
+
+
+@pytest.mark.parametrize("finger", [0.0, 0.03])
+def test_mimic_matches_pinocchios_own_mimic_joint(finger):
+    """pinocchio 4 builds the mimic finger as a JointModelMimic that follows its master: with the master
+    held at the locked value, the chain's τ and M equal the app's (which locks the mimic joint at
+    multiplier · master + offset)."""
+    xml, robot = load("gripper_mimic", lock_joints={"finger1_joint": finger})
+    model = pin.buildModelFromXML(xml, mimic=True)
+    assert model.joints[model.getJointId("finger2_joint")].shortname() == "JointModelMimic"
+    assert robot.meta["locked"]["finger2_joint"] == pytest.approx(finger + 0.01)
+    data = model.createData()
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        q, qd, qdd = rng.uniform(-2, 2, 2), rng.standard_normal(2), rng.standard_normal(2)
+        tau_pin = pin.rnea(model, data, np.r_[q, finger], np.r_[qd, 0.0], np.r_[qdd, 0.0])[:2]
+        M_pin = pin.crba(model, data, np.r_[q, finger])
+        M_pin = (np.triu(M_pin) + np.triu(M_pin, 1).T)[:2, :2]
+        assert np.abs(newton_euler(robot, q, qd, qdd).tau - tau_pin).max() < 1e-9
+        assert np.abs(mass_matrix(robot, q) - M_pin).max() < 1e-9
+
+
+def test_a_floating_base_is_fixed_at_the_root_saying_so():
+    xml = (FIXTURES / "rx_ry_rz.urdf").read_text()
+    xml = xml.replace(
+        '<link name="base"/>',
+        '<link name="world"/><link name="base"/><joint name="float" type="floating"><parent link="world"/>'
+        '<child link="base"/><origin xyz="0 0 1"/></joint>',
+    )
+    robot = robot_from_urdf("t", xml=xml, with_visuals=False)
+    assert robot.dof == 3 and robot.meta["root"] == "world"
+    assert any("floating joint 'float' is held fixed" in n for n in robot.meta["notes"])
+    full = pin.buildModelFromXML(xml)  # pinocchio: a free-flyer at its neutral (identity) pose
+    assert full.joints[1].shortname() == "JointModelFreeFlyer"
+    assert oracle_gap(robot, xml, states=3) < 1e-9
+
+
+def test_bad_tip_and_locked_values_over_http():
+    client = TestClient(create_app(Settings(viewer=False)), raise_server_exceptions=False)
+    xml = (FIXTURES / "gripper_mimic.urdf").read_text()
+    for body, text in [
+        ({"urdf": xml, "locked": {"finger1_joint": "a"}}, "locked"),
+        ({"urdf": xml, "locked": {"nope": 0.0}}, "joint 'nope' to lock is not a joint"),
+        ({"urdf": xml, "locked": {"hand_joint": 0.0}}, "is a fixed joint"),
+        ({"dh": {"links": []}, "tip": "x"}, "apply to a URDF only"),
+    ]:
+        r = client.post("/api/robots", json=body)
+        assert r.status_code == 422 and text in r.text, r.text
+    r = client.post("/api/robots", json={"urdf": xml, "tip": "finger1"})
+    assert r.status_code == 201 and r.json()["dof"] == 3 and r.json()["chain"]["root"] == "base"
