@@ -312,3 +312,23 @@ def test_bad_tip_and_locked_values_over_http():
         assert r.status_code == 422 and text in r.text, r.text
     r = client.post("/api/robots", json={"urdf": xml, "tip": "finger1"})
     assert r.status_code == 201 and r.json()["dof"] == 3 and r.json()["chain"]["root"] == "base"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        (
+            '<origin xyz="0.1 0.0 0.3"',
+            '<origin xyz="nan 0 0.3"',
+            "joint 'j1' <origin xyz>: expected 3 finite",
+        ),
+        ('<origin xyz="0.1 0.0 0.3"', '<origin xyz="1e200 0 0.3"', "joint 'j1' <origin xyz> is further"),
+        ('<origin xyz="0.05 0.02 0.1"', '<origin xyz="0.05 0.02"', "link 'l1' <inertial> <origin xyz>"),
+        ('<mass value="2.0"/>', '<mass value="1e300"/>', "link 'l1': mass or inertia above"),
+    ],
+)
+def test_bad_numbers_are_refused_naming_where(old, new, message):
+    xml = (FIXTURES / "rx_ry_rz.urdf").read_text().replace(old, new, 1)
+    with pytest.raises(ModelError) as err:
+        robot_from_urdf("t", xml=xml, with_visuals=False)
+    assert message in str(err.value)

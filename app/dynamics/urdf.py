@@ -83,6 +83,8 @@ def check_regular(robot: Robot, samples: int = 2) -> None:
         q = lo + (hi - lo) * rng.random(robot.dof)
         M = pin.crba(model, data, q)
         M = np.triu(M) + np.triu(M, 1).T
+        if not np.all(np.isfinite(M)):
+            raise ModelError("M(q) is not finite: a mass, inertia or length of the URDF is too large")
         w, V = np.linalg.eigh(M)
         if w[0] > 1e-12 * max(w[-1], 1e-300) and w[-1] > 0:
             return
@@ -216,7 +218,10 @@ def robot_from_urdf(
         try:
             with _MESH_LOCK:
                 visual = pin.buildGeomFromUrdfString(
-                    model, plan.xml, pin.GeometryType.VISUAL, package_dirs=list(package_dirs),
+                    model,
+                    plan.xml,
+                    pin.GeometryType.VISUAL,
+                    package_dirs=list(package_dirs),
                     mesh_loader=_MESH_LOADER,
                 )
         except Exception as exc:

@@ -46,6 +46,8 @@ HELD = ("floating", "planar")
 TOOL_WORDS = {"ee", "eef", "tool", "tcp", "flange", "hand", "gripper", "endeffector", "effector"}
 CONTINUOUS_RANGE = math.pi
 PRISMATIC_DEFAULT_RANGE = 1.0
+#: kg and kg·m²: the largest mass and inertia entry a link may have.
+MAX_MASS = 1e6
 
 
 @dataclass
@@ -298,6 +300,8 @@ def _check_link(lname: str, link: StdET.Element, warnings: list[str]) -> None:
         for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
     }
     inertia = [[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]], [v["ixz"], v["iyz"], v["izz"]]]
+    if m > MAX_MASS or np.abs(inertia).max() > MAX_MASS:
+        raise ModelError(f"link '{lname}': mass or inertia above {MAX_MASS:g} (kg, kg·m²); check the units")
     inertia = check_inertia(lname, inertia, massless=True, mass=m)
     gap = triangle_gap(inertia, mass=m)
     if gap > 0:
@@ -326,6 +330,24 @@ def _meshes(root, link_by, package_dirs, base_dir, warnings) -> None:
         warnings.append(
             f"{len(dropped)} mesh(es) do not resolve inside the app's robot folders, not shown: {shown}"
         )
+
+
+#: m: no origin of a joint, inertial or geometry lies further than this from its parent frame.
+MAX_OFFSET = 1000.0
+
+
+def _check_origins(link_by, joint_by) -> None:
+    """Every ``<origin xyz rpy>``: three finite numbers, offsets within ±MAX_OFFSET m."""
+    places = [(f"joint '{n}'", j, j) for n, j in joint_by.items()]
+    places += [(f"link '{n}' <{el.tag}>", el, el) for n, ln in link_by.items() for el in ln]
+    for where, owner, _ in places:
+        for origin in owner.findall("origin"):
+            for key in ("xyz", "rpy"):
+                if origin.get(key) is None:
+                    continue
+                v = _floats(f"{where} <origin {key}>", origin.get(key), 3, "0 0 0")
+                if key == "xyz" and np.abs(v).max() > MAX_OFFSET:
+                    raise ModelError(f"{where} <origin xyz> is further than {MAX_OFFSET:g} m from its frame")
 
 
 def _rename_clashing_links(link_by, joint_by) -> None:
@@ -396,6 +418,7 @@ def prepare_urdf(
         raise ModelError(f"the chain from the root link '{root_link}' to '{tip}' has no movable joint")
     on_chain = set(chain)
 
+    _check_origins(link_by, joint_by)
     limits, child_link, mimics = {}, {}, {}
     for jname, joint in joint_by.items():
         jtype = joint.get("type")
@@ -417,9 +440,9 @@ def prepare_urdf(
             notes.append(f"continuous joint '{jname}': slider range ±π (one full turn)")
         limits[jname] = _limit(joint, jname, jtype, notes)
 
-    # values of the locked joints: the user's, else a mimic's rule, else 0 (pinocchio's neutral) or the
-    # end of the range nearest to 0
-    lock_values = {j: 0.0 for j in limits if j not in on_chain}
+    # values of the locked joints: the user's, else a mimic's rule, else 0 (pinocchio's neutral); a
+    # default outside the joint's range becomes the nearest end of the range
+    lock_values = {j: min(max(0.0, limits[j][0]), limits[j][1]) for j in limits if j not in on_chain}
     lock_values.update(locked)
     for jname, mim in mimics.items():
         if jname in locked or jname not in limits:
@@ -428,14 +451,13 @@ def prepare_urdf(
         mult = _floats(f"joint '{jname}' <mimic multiplier>", mim.get("multiplier"), 1, "1")[0]
         off = _floats(f"joint '{jname}' <mimic offset>", mim.get("offset"), 1, "0")[0]
         base = lock_values.get(master, 0.0) if master not in on_chain else 0.0
-        lock_values[jname] = float(mult * base + off)
+        lo, hi = limits[jname]
+        lock_values[jname] = min(max(float(mult * base + off), lo), hi)
         notes.append(
             f"joint '{jname}' mimics '{master}'; locked (as mimic joints are) at {lock_values[jname]:.6g}"
         )
-    for jname, val in lock_values.items():
+    for jname, val in locked.items():
         lo, hi = limits[jname]
-        if jname not in locked and jname not in mimics and not lo <= val <= hi:
-            lock_values[jname] = val = min(max(val, lo), hi)  # 0 is outside the range: the nearest end
         if not lo - 1e-12 <= val <= hi + 1e-12:
             raise ModelError(
                 f"joint '{jname}': the locked value {val:g} is outside its range [{lo:g}, {hi:g}]"
