@@ -2,8 +2,11 @@
 
 const MINUS = "\u2212";
 
-/** Fixed decimals, a real minus sign, no "−0.000"; large or tiny magnitudes in exponent form. */
-export function fmt(v, decimals = 3) {
+/**
+ * Fixed decimals, a real minus sign, no "−0.000"; large or tiny magnitudes in exponent form.
+ * `lang` "de" prints a decimal comma (1,250) as the German lessons do; any other value a point.
+ */
+export function fmt(v, decimals = 3, lang = "en") {
   if (!Number.isFinite(v)) return String(v);
   const a = Math.abs(v);
   let s;
@@ -13,7 +16,16 @@ export function fmt(v, decimals = 3) {
     s = v.toFixed(decimals);
   }
   if (/^-0\.?0*$/.test(s)) s = s.slice(1);
-  return s.replace("-", MINUS);
+  s = s.replace("-", MINUS);
+  return lang === "de" ? s.replace(".", ",") : s;
+}
+
+/** A number for TeX: fixed decimals, no "-0.000", "{,}" as the German decimal comma (`lang` "de"). */
+export function texNumber(v, decimals = 3, lang = "en") {
+  if (!Number.isFinite(v)) return String(v);
+  let s = Math.abs(v) < 0.5 * 10 ** -decimals ? (0).toFixed(decimals) : v.toFixed(decimals);
+  if (/^-0\.?0*$/.test(s)) s = s.slice(1);
+  return lang === "de" ? s.replace(".", "{,}") : s;
 }
 
 /** About 3 significant digits (for the mass matrix cells). */

@@ -5,19 +5,10 @@
 // inputs [data-field="<key>"][data-i="<k>"]; unit selects [data-unit="<key>"]; choices
 // input[data-option="<id>"]; ordering li[data-item="<id>"] with .up/.down buttons.
 
+import { api } from "/static/js/api.js";
+import { texSpan } from "/static/js/math.js";
+import { el } from "/static/js/modes/shared/dom.js";
 import { getRecord, putRecord } from "./progress.js";
-
-const el = (tag, attrs = {}, ...children) => {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === "class") e.className = v;
-    else if (k === "html") e.innerHTML = v;
-    else if (k === "text") e.textContent = v;
-    else if (v !== undefined && v !== null && v !== false) e.setAttribute(k, v === true ? "" : v);
-  }
-  for (const c of children) if (c != null) e.append(c);
-  return e;
-};
 
 export function typeset(root) {
   if (window.renderMathInElement) {
@@ -29,31 +20,6 @@ export function typeset(root) {
       throwOnError: false,
     });
   }
-}
-
-function texSpan(source) {
-  const s = el("span", { class: "tex" });
-  if (window.katex) {
-    try {
-      window.katex.render(source, s, { throwOnError: false });
-      return s;
-    } catch {
-      /* plain text below */
-    }
-  }
-  s.textContent = source;
-  return s;
-}
-
-async function post(url, body) {
-  const res = await fetch(url, {
-    method: "POST",
-    headers: { "Content-Type": "application/json" },
-    body: JSON.stringify(body),
-  });
-  const data = await res.json().catch(() => ({}));
-  if (!res.ok) throw new Error(typeof data.detail === "string" ? data.detail : `HTTP ${res.status}`);
-  return data;
 }
 
 // --- fields ---------------------------------------------------------------------------------------------
@@ -271,7 +237,7 @@ export function renderExercise(view, ctx) {
 
   const url = `/api/lessons/${encodeURIComponent(lesson)}/exercises/${encodeURIComponent(view.id)}/check`;
   const send = async (answer, attempts, give_up) =>
-    post(url, { seed: progress.seed, answer, attempts: Math.max(1, attempts), give_up, lang });
+    api(url, { method: "POST", body: { seed: progress.seed, answer, attempts: Math.max(1, attempts), give_up, lang } });
 
   const fail = (exc) => {
     const fb = card.querySelector(".feedback");
@@ -336,11 +302,9 @@ export async function loadExercises(ctx) {
   const list = document.getElementById("exercise-list");
   list.setAttribute("aria-busy", "true");
   try {
-    const res = await fetch(
+    const views = await api(
       `/api/lessons/${encodeURIComponent(ctx.lesson)}/exercises?seed=${encodeURIComponent(ctx.progress.seed)}&lang=${ctx.lang}`,
     );
-    const views = await res.json();
-    if (!res.ok) throw new Error(views.detail || `HTTP ${res.status}`);
     list.replaceChildren(...views.map((v) => renderExercise(v, ctx)));
     typeset(list);
   } catch (exc) {

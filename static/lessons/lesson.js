@@ -31,7 +31,7 @@ bindStudentBar(progress, ui, {
 
 async function main() {
   typeset(document.getElementById("lesson-body"));
-  initWidgets(document.getElementById("lesson-body"), { lang: data.lang, ui });
+  await initWidgets(document.getElementById("lesson-body"), { lang: data.lang, ui });
   updateBadge();
   await loadExercises(ctx);
   window.__lessons.ready = true;

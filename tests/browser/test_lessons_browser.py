@@ -145,6 +145,9 @@ def test_newton_euler_solution_opens_the_stepper_where_the_answer_differs(base_u
     card.screenshot(path=str(ARTIFACTS / "lessons-6-stepper-link.png"))
 
 
+NOTATION = Path(__file__).resolve().parents[2] / "static" / "notation.json"
+
+
 def test_3d_widgets_rotate_and_show_the_inertia_ellipsoid(base_url, context):
     """Lesson 3's cuboid and lesson 2's rotating frame are SVG 3-D views: drag / arrow keys / reset."""
     ARTIFACTS.mkdir(exist_ok=True)
@@ -194,4 +197,11 @@ def test_3d_widgets_rotate_and_show_the_inertia_ellipsoid(base_url, context):
     assert svg.inner_html() != before, "dragging rotates the view"
     assert rf.locator("th").count() == 7 and "Coriolis" in rf.locator(".legend").inner_text()
     rf.screenshot(path=str(ARTIFACTS / "lessons-rotating-frame-3d.png"))
+    # German decimal commas (static/js/format.js with lang "de") and the parts' colours from the notation
+    assert rf.locator("input[data-param=omega] + output").inner_text() == "1,5 rad/s"
+    parts = {p["key"]: p["colour"] for p in json.loads(NOTATION.read_text(encoding="utf-8"))["parts"]}
+    swatch = rf.locator("[data-legend=cor] .swatch").evaluate(
+        "e => getComputedStyle(e).getPropertyValue('--part').trim()"
+    )
+    assert swatch == parts["coriolis"], swatch
     assert not errors, errors

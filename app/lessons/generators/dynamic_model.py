@@ -4,6 +4,8 @@ the dominant part, and the direct problem for one joint. Units: N·m (N for pris
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from app import notation
@@ -12,6 +14,20 @@ from ..exercise_types import ExerciseError, Instance
 from ..placeholder_spec import Quantity, decompose_state
 from ..placeholders import lab_url
 from .common import add_field, grid, joint_family, random_state, robot_of, shuffled, state_vars
+
+
+def part_tex(part: str, k: int) -> str:
+    r"""The TeX of torque part ``part`` at joint k (1-based), from the notation table's formula: a function
+    symbol takes the index (g_k(θ), n_k(θ, θ̇)), a product is indexed as a whole ((M(θ)θ̈)_k).
+
+    >>> print(part_tex("gravity", 1), part_tex("friction", 2))
+    g_{1}(\theta) \left(R\dot{\theta}\right)_{2}
+    """
+    tex = notation.PARTS[part].tex
+    m = re.fullmatch(r"([A-Za-z])(\(.*\))", tex)
+    if m:
+        return f"{m.group(1)}_{{{k}}}{m.group(2)}"
+    return rf"\left({tex}\right)_{{{k}}}"
 
 
 def tau_part(inst: Instance, rng, params: dict) -> None:
@@ -31,10 +47,7 @@ def tau_part(inst: Instance, rng, params: dict) -> None:
         name = notation.PARTS[key].message_key
         inst.vars[f"{name}_{k + 1}"] = Quantity(float(getattr(d, name)[k]), unit)
     inst.vars["M"] = Quantity(d.mass_matrix, "")
-    if part == "total":
-        sym = notation.symbol_tex("tau", k)
-    else:
-        sym = rf"\left({notation.PARTS[part].tex}\right)_{{{k + 1}}}"
+    sym = notation.symbol_tex("tau", k) if part == "total" else part_tex(part, k + 1)
     attr = notation.PARTS[part].message_key
     add_field(inst, "answer", sym, family, float(getattr(d, attr)[k]), unit=unit)
     inst.solution_link = lab_url(robot, st)
