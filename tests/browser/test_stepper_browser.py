@@ -12,6 +12,8 @@ from urllib.parse import parse_qs, urlsplit
 import numpy as np
 import pytest
 
+from app.notation import BACKWARD, FORWARD
+
 from .helpers import open_lab
 
 pytestmark = pytest.mark.browser
@@ -288,7 +290,7 @@ def test_deep_link_language_export(page, api, shot):
     hook = wait_step(page)
     assert hook["key"] == "backward.f.2"
     n = 6
-    assert hook["step"] == 6 * n + (n - 1 - 2) * 3
+    assert hook["step"] == len(FORWARD) * n + (n - 1 - 2) * len(BACKWARD)
     assert page.locator(".ne-pass").text_content().lower() == "backward pass (inner iteration)"
     assert page.locator(".ne-qname").inner_text() == "Force – force balance at joint 3"
     assert page.locator(".ne-whereis").inner_text() == "frame {2} · link 3 cut free"
@@ -338,7 +340,7 @@ def test_deep_link_language_export(page, api, shot):
     assert download.suggested_filename == "stanford-arm-newton-euler.csv"
     text = open(download.path(), encoding="utf-8").read()
     assert text.startswith("pass,index,quantity,frame,unit,x,y,z")
-    assert len(text.strip().splitlines()) == 1 + 6 * 6 + 6 * 3
+    assert len(text.strip().splitlines()) == 1 + n * len(FORWARD) + n * len(BACKWARD)
     with page.expect_download() as dl:
         page.click('[data-ne-export="latex"]')
     assert dl.value.suggested_filename.endswith(".tex")
