@@ -54,6 +54,16 @@ def per_call(fn, min_time: float = 0.3) -> float:
     return float(np.median(rounds))
 
 
+def _setup(rid: str):
+    """The robot, a seeded random state (q within the limits, q̇, q̈ normal) and pinocchio's model and data."""
+    robot = builtin_robot(rid)
+    rng = np.random.default_rng(0)
+    q = rng.uniform(robot.lower, robot.upper)
+    qd, qdd = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
+    model = robot.pin_model
+    return robot, q, qd, qdd, model, model.createData()
+
+
 def _round(fn, n: int) -> float:
     t0 = time.perf_counter()
     for _ in range(n):
@@ -63,12 +73,7 @@ def _round(fn, n: int) -> float:
 
 def guard_ratio(rid: str = GUARD_ROBOT, rounds: int = 41, n: int = 2000) -> tuple[float, float, float]:
     """(ratio, s per NE call, s per pin.rnea call): best of ``rounds`` alternating rounds of ``n`` calls."""
-    robot = builtin_robot(rid)
-    rng = np.random.default_rng(0)
-    q = rng.uniform(robot.lower, robot.upper)
-    qd, qdd = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
-    model = robot.pin_model
-    data = model.createData()
+    robot, q, qd, qdd, model, data = _setup(rid)
 
     def ne():
         return newton_euler(robot, q, qd, qdd)
@@ -85,12 +90,7 @@ def guard_ratio(rid: str = GUARD_ROBOT, rounds: int = 41, n: int = 2000) -> tupl
 
 
 def bench_robot(rid: str) -> list[tuple[str, float]]:
-    robot = builtin_robot(rid)
-    rng = np.random.default_rng(0)
-    q = rng.uniform(robot.lower, robot.upper)
-    qd, qdd = rng.normal(size=robot.dof), rng.normal(size=robot.dof)
-    model = robot.pin_model
-    data = model.createData()
+    robot, q, qd, qdd, model, data = _setup(rid)
     ws = Workspace(robot)
     state = State(q, qd, qdd)
     event = {"type": "dynamics", "seq": 1, **dynamics(robot, state, ws)}

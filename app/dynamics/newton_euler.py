@@ -253,6 +253,30 @@ def base_acceleration(robot: Robot, gravity: np.ndarray | None) -> np.ndarray:
 _ZERO3 = np.zeros(3)
 
 
+def kernel_inputs(robot: Robot, q, qd, qdd, gravity=None, f_N=None, n_N=None) -> tuple:
+    """The kernel's inputs in its order: the packed model (kind, axis, R_F, p_F, mass, u_C, ᶜI), q, q̇, q̈
+    as float arrays, ⁰v̇_0 = −⁰g and the tool load f_N, n_N (zero if None). Shared with :mod:`.opcounts`."""
+    kind, axis, RF, pF, mass, u_c, I_c, _armature = robot.packed()
+    return (
+        kind, axis, RF, pF, mass, u_c, I_c,
+        np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(qdd, dtype=float),
+        base_acceleration(robot, gravity),
+        _ZERO3 if f_N is None else np.asarray(f_N, dtype=float),
+        _ZERO3 if n_N is None else np.asarray(n_N, dtype=float),
+    )  # fmt: skip
+
+
+def trace_arrays(n: int, dtype=float) -> tuple[np.ndarray, ...]:
+    """Empty outputs of the kernel for n joints: forward, backward, R_i_ip1, u_next, tau."""
+    return (
+        np.empty((n, 6, 3), dtype=dtype),
+        np.empty((n + 1, 2, 3), dtype=dtype),
+        np.empty((n, 3, 3), dtype=dtype),
+        np.empty((n, 3), dtype=dtype),
+        np.empty(n, dtype=dtype),
+    )
+
+
 def newton_euler(
     robot: Robot,
     q: np.ndarray,
@@ -270,36 +294,13 @@ def newton_euler(
     expressed in {n}. Friction Rq̇ is not part of the recursion (see :mod:`.decomposition`); the
     armature (reflected rotor inertia, zero unless a motor model is on) adds Ia·q̈ to τ.
     """
-    kind, axis, RF, pF, mass, u_c, I_c, armature = robot.packed()
-    n = kind.shape[0]
-    fwd = np.empty((n, 6, 3))
-    bwd = np.empty((n + 1, 2, 3))
-    R_i_ip1 = np.empty((n, 3, 3))
-    u_next = np.empty((n, 3))
-    tau = np.empty(n)
-    q = np.asarray(q, dtype=float)
-    qd = np.asarray(qd, dtype=float)
-    qdd = np.asarray(qdd, dtype=float)
-    _kernel(
-        kind,
-        axis,
-        RF,
-        pF,
-        mass,
-        u_c,
-        I_c,
-        q,
-        qd,
-        qdd,
-        base_acceleration(robot, gravity),
-        _ZERO3 if f_N is None else np.asarray(f_N, dtype=float),
-        _ZERO3 if n_N is None else np.asarray(n_N, dtype=float),
-        fwd,
-        bwd,
-        R_i_ip1,
-        u_next,
-        tau,
+    kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N = kernel_inputs(
+        robot, q, qd, qdd, gravity, f_N, n_N
     )
+    fwd, bwd, R_i_ip1, u_next, tau = trace_arrays(robot.dof)
+    # explicit arguments: a star-call into the numba dispatcher costs ~1.3 µs more per call
+    _kernel(kind, axis, RF, pF, mass, u_c, I_c, q, qd, qdd, vd0, f_N, n_N, fwd, bwd, R_i_ip1, u_next, tau)
+    armature = robot.packed()[7]  # cached (Robot.armature builds a new array on every access)
     if armature.any():
         tau += armature * qdd
     return Trace(tau, fwd, bwd, R_i_ip1, u_next, kind == 1)

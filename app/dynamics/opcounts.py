@@ -150,32 +150,11 @@ def count_newton_euler(robot: Robot, q, qd, qdd, *, gravity=None) -> CountedRun:
     """Run the teaching Newton–Euler kernel on :class:`Counted` scalars (tool load zero, no armature;
     see the counting contract in the module docstring)."""
     t = Tally()
-    kind, axis, RF, pF, mass, u_c, I_c, _armature = robot.packed()
-    n = robot.dof
-    args = [
-        counted_array(x, t)
-        for x in (
-            axis,
-            RF,
-            pF,
-            mass,
-            u_c,
-            I_c,
-            q,
-            qd,
-            qdd,
-            _ne.base_acceleration(robot, gravity),
-            np.zeros(3),
-            np.zeros(3),
-        )
-    ]
-    fwd = np.empty((n, 6, 3), dtype=object)
-    bwd = np.empty((n + 1, 2, 3), dtype=object)
-    R_i_ip1 = np.empty((n, 3, 3), dtype=object)
-    u_next = np.empty((n, 3), dtype=object)
-    tau = np.empty(n, dtype=object)
-    _counting_kernel()(kind, *args, fwd, bwd, R_i_ip1, u_next, tau)
-    trace = _ne.Trace(values(tau), values(fwd), values(bwd), values(R_i_ip1), values(u_next), kind == 1)
+    kind, *model_and_state = _ne.kernel_inputs(robot, q, qd, qdd, gravity)  # tool load: zero vectors
+    outputs = _ne.trace_arrays(robot.dof, dtype=object)
+    _counting_kernel()(kind, *(counted_array(x, t) for x in model_and_state), *outputs)
+    fwd, bwd, R_i_ip1, u_next, tau = (values(x) for x in outputs)
+    trace = _ne.Trace(tau, fwd, bwd, R_i_ip1, u_next, kind == 1)
     return CountedRun(trace.tau, t, trace)
 
 
