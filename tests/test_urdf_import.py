@@ -332,3 +332,35 @@ def test_bad_numbers_are_refused_naming_where(old, new, message):
     with pytest.raises(ModelError) as err:
         robot_from_urdf("t", xml=xml, with_visuals=False)
     assert message in str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ('effort="50"', 'effort="-1"', "joint 'j1': <limit effort> must not be negative"),
+        ('lower="-2"', 'lower=""', "joint 'j1' <limit lower>: expected 1 finite"),
+        ('rpy="0.3 -0.2 0.1"', 'rpy=""', "joint 'j1' <origin rpy>: expected 3 finite"),
+        ("</joint>", '<dynamics damping="1 2"/></joint>', "joint 'j1' <dynamics damping>"),
+    ],
+)
+def test_what_urdfdom_would_refuse_generically_is_named(old, new, message):
+    xml = (FIXTURES / "rx_ry_rz.urdf").read_text().replace(old, new, 1)
+    with pytest.raises(ModelError) as err:
+        robot_from_urdf("t", xml=xml, with_visuals=False)
+    assert message in str(err.value)
+
+
+def test_a_broken_visual_or_fixed_joint_detail_does_not_refuse_the_robot():
+    xml = (FIXTURES / "gripper_mimic.urdf").read_text()
+    xml = xml.replace(
+        '<link name="l1">',
+        '<link name="l1"><visual><geometry><box size="1 2"/></geometry></visual>'
+        '<visual><geometry><sphere radius="0.1"/></geometry><material name="m"><color rgba="x"/>'
+        "</material></visual>",
+    )
+    xml = xml.replace(
+        '<mimic joint="j1"/>', '<mimic joint="j1"/><limit velocity="nan"/><dynamics damping="x"/>'
+    )
+    robot = robot_from_urdf("t", xml=xml)
+    assert robot.visual_model.ngeoms == 1  # the sphere; the box with two sizes is dropped
+    assert "link 'l1': <box size>: expected 3 finite numbers" in robot.meta["warnings"][0]

@@ -67,7 +67,7 @@ class UrdfPlan:
 
 def _floats(where: str, text: str | None, n: int, default: str) -> np.ndarray:
     try:
-        v = np.array([float(x) for x in (text or default).split()])
+        v = np.array([float(x) for x in (default if text is None else text).split()])
     except ValueError:
         raise ModelError(f"{where}: expected {n} numbers, got {text!r}") from None
     if v.shape != (n,) or not np.all(np.isfinite(v)):
@@ -259,7 +259,8 @@ def _limit(joint: StdET.Element, jname: str, jtype: str, notes: list[str]) -> tu
     for key, default in (("effort", "1000"), ("velocity", "10")):
         if limit.get(key) is None:
             limit.set(key, default)
-        _floats(f"joint '{jname}' <limit {key}>", limit.get(key), 1, default)
+        if _floats(f"joint '{jname}' <limit {key}>", limit.get(key), 1, default)[0] < 0:
+            raise ModelError(f"joint '{jname}': <limit {key}> must not be negative, got {limit.get(key)}")
     if jtype == "continuous":
         joint.set("type", "revolute")
         limit.set("lower", repr(-CONTINUOUS_RANGE))
@@ -299,6 +300,8 @@ def _check_link(lname: str, link: StdET.Element, warnings: list[str]) -> None:
         k: _floats(f"link '{lname}' <inertia {k}>", ie.get(k), 1, "0")[0]
         for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
     }
+    for k, val in v.items():  # a missing entry is 0 (pinocchio would refuse the whole file)
+        ie.set(k, repr(float(val)))
     inertia = [[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]], [v["ixz"], v["iyz"], v["izz"]]]
     if m > MAX_MASS or np.abs(inertia).max() > MAX_MASS:
         raise ModelError(f"link '{lname}': mass or inertia above {MAX_MASS:g} (kg, kg·m²); check the units")
@@ -311,11 +314,70 @@ def _check_link(lname: str, link: StdET.Element, warnings: list[str]) -> None:
         )
 
 
+_SHAPES = {
+    "box": (("size", 3),),
+    "cylinder": (("radius", 1), ("length", 1)),
+    "sphere": (("radius", 1),),
+    "capsule": (("radius", 1), ("length", 1)),
+}
+
+
+def _geometry_problem(el: StdET.Element) -> str | None:
+    """Why pinocchio could not read a <visual>/<collision> (None if it can); meshes aside."""
+    try:
+        for origin in el.findall("origin"):
+            for key in ("xyz", "rpy"):
+                if origin.get(key) is not None:
+                    v = _floats(f"<origin {key}>", origin.get(key), 3, "0 0 0")
+                    if np.abs(v).max() > MAX_OFFSET:
+                        return "its origin is too far away"
+        geom = el.find("geometry")
+        shape = next(iter(geom), None) if geom is not None else None
+        if shape is None:
+            return "it has no <geometry>"
+        if shape.tag == "mesh":
+            if shape.get("scale") is not None:
+                _floats("<mesh scale>", shape.get("scale"), 3, "1 1 1")
+            return None
+        if shape.tag not in _SHAPES:
+            return f"the shape <{shape.tag}> is not known"
+        for key, n in _SHAPES[shape.tag]:
+            if np.any(_floats(f"<{shape.tag} {key}>", shape.get(key), n, "nan") < 0):
+                return f"<{shape.tag} {key}> is negative"
+    except ModelError as exc:
+        return str(exc)
+    return None
+
+
+def _material_ok(mat: StdET.Element) -> bool:
+    color = mat.find("color")
+    try:
+        if color is not None:
+            _floats("<color rgba>", color.get("rgba"), 4, "nan")
+    except ModelError:
+        return False
+    return True
+
+
 def _meshes(root, link_by, package_dirs, base_dir, warnings) -> None:
-    dropped = []
+    """Resolve mesh references inside the allowed folders (absolute paths in the rewritten text); drop a
+    visual/collision whose mesh does not resolve or that pinocchio could not read, saying so."""
+    dropped, broken = [], []
+    for mat in root.findall("material"):
+        if not _material_ok(mat):
+            root.remove(mat)
     for lname, link in link_by.items():
         for tag in ("visual", "collision"):
             for el in link.findall(tag):
+                for mat in el.findall("material"):
+                    if not _material_ok(mat):
+                        el.remove(mat)
+                problem = _geometry_problem(el)
+                if problem is not None:
+                    link.remove(el)
+                    if tag == "visual":
+                        broken.append(f"link '{lname}': {problem}")
+                    continue
                 for mesh in el.iter("mesh"):
                     ref = mesh.get("filename", "")
                     path = resolve_mesh(ref, package_dirs, base_dir)
@@ -330,6 +392,10 @@ def _meshes(root, link_by, package_dirs, base_dir, warnings) -> None:
         warnings.append(
             f"{len(dropped)} mesh(es) do not resolve inside the app's robot folders, not shown: {shown}"
         )
+    if broken:
+        warnings.append(
+            f"{len(broken)} visual(s) could not be read and are not shown: " + "; ".join(broken[:5])
+        )
 
 
 #: m: no origin of a joint, inertial or geometry lies further than this from its parent frame.
@@ -339,7 +405,9 @@ MAX_OFFSET = 1000.0
 def _check_origins(link_by, joint_by) -> None:
     """Every ``<origin xyz rpy>``: three finite numbers, offsets within ±MAX_OFFSET m."""
     places = [(f"joint '{n}'", j, j) for n, j in joint_by.items()]
-    places += [(f"link '{n}' <{el.tag}>", el, el) for n, ln in link_by.items() for el in ln]
+    places += [
+        (f"link '{n}' <inertial>", el, el) for n, ln in link_by.items() for el in ln.findall("inertial")
+    ]
     for where, owner, _ in places:
         for origin in owner.findall("origin"):
             for key in ("xyz", "rpy"):
@@ -431,7 +499,16 @@ def prepare_urdf(
             joint.set("type", "fixed")
             notes.append(f"the {jtype} joint '{jname}' is held fixed: the base is fixed at the root")
         if jtype not in MOVING:
+            for unused in [el for el in joint if el.tag not in ("origin", "parent", "child")]:
+                joint.remove(unused)  # a fixed joint's limit, axis, dynamics mean nothing
             continue
+        for unused in joint.findall("safety_controller") + joint.findall("calibration"):
+            joint.remove(unused)  # not used by the app; pinocchio would only trip over them
+        for dyn in joint.findall("dynamics"):
+            for key in ("damping", "friction"):
+                if dyn.get(key) is not None:
+                    if _floats(f"joint '{jname}' <dynamics {key}>", dyn.get(key), 1, "0")[0] < 0:
+                        raise ModelError(f"joint '{jname}': <dynamics {key}> must not be negative")
         ax = joint.find("axis")
         e = _floats(f"joint '{jname}' <axis xyz>", ax.get("xyz") if ax is not None else None, 3, "1 0 0")
         if np.linalg.norm(e) < 1e-12:
