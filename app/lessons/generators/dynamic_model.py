@@ -43,7 +43,7 @@ def tau_part(inst: Instance, rng, params: dict) -> None:
         raise ExerciseError(f"exercise {inst.spec.id}: part must be one of {', '.join(notation.PART_ORDER)}")
     k = int(params.get("joint", 1)) - 1
     family, unit = joint_family(robot, k)
-    for key in ("inertial", "coriolis", "gravity", "friction", "total"):
+    for key in notation.PART_ORDER:
         name = notation.PARTS[key].message_key
         inst.vars[f"{name}_{k + 1}"] = Quantity(float(getattr(d, name)[k]), unit)
     inst.vars["M"] = Quantity(d.mass_matrix, "")

@@ -48,7 +48,7 @@ export function massMatrixWidget(root, cfg, { lang, notation }) {
       const x = V[0][0] * u1 + V[0][1] * u2, y = V[1][0] * u1 + V[1][1] * u2;
       pts.push(`${x},${-y}`);
     }
-    svg.append(s("polygon", { points: pts.join(" "), fill: "rgba(31,119,180,0.12)", stroke: COLORS.inertial, "stroke-width": R / 75 }));
+    svg.append(s("polygon", { points: pts.join(" "), fill: COLORS.inertial, "fill-opacity": 0.12, stroke: COLORS.inertial, "stroke-width": R / 75 }));
     svg.append(s("circle", { cx: qd[0], cy: -qd[1], r: R / 34, fill: COLORS.friction }));
     const M = d.M;
     out.replaceChildren(
