@@ -1,21 +1,26 @@
 // Joint types as symbols and small inline SVG icons (R = revolute, P = prismatic), and the lecture's
-// symbol of the joint variable (static/notation.json `joint_variable`: θ in both languages; code and API
-// say q, qd, qdd).
+// symbol of the joint variable (static/notation.json `joint_variable`: θ in both languages, d for a
+// prismatic joint; code and API say q, qd, qdd).
 
 import { sub } from "./notation.js";
 
 const DOTS = { q: ["", ""], qd: ["\\dot{", "}"], qdd: ["\\ddot{", "}"] };
 const COMBINING = { q: "", qd: "\u0307", qdd: "\u0308" };
 
-/** The joint variable's TeX for kind q|qd|qdd at joint i (0-based): \theta_{1}, \dot{\theta}_{1}, … */
-export function jointTex(notation, kind, i) {
+/**
+ * The joint variable's TeX for kind q|qd|qdd at joint i (0-based) of type `type` (revolute | prismatic):
+ * \theta_{1}, \dot{\theta}_{1}, …; d_{3} for a prismatic joint, as the lecture's DH tables write it.
+ */
+export function jointTex(notation, kind, i, type = "revolute") {
   const [open, close] = DOTS[kind];
-  return `${open}${notation.data.joint_variable.tex.generic}${close}_{${i + 1}}`;
+  const tex = notation.data.joint_variable.tex;
+  return `${open}${tex[type] ?? tex.generic}${close}_{${i + 1}}`;
 }
 
-/** The same as plain text: θ₁, θ̇₁, θ̈₁ (kind q|qd|qdd, joint i 0-based). */
-export function jointPlain(notation, kind, i) {
-  return `${notation.data.joint_variable.generic.en}${COMBINING[kind]}${sub(i + 1)}`;
+/** The same as plain text: θ₁, θ̇₁, θ̈₁, d₃ (kind q|qd|qdd, joint i 0-based, type revolute | prismatic). */
+export function jointPlain(notation, kind, i, type = "revolute") {
+  const symbol = notation.data.joint_variable.symbol;
+  return `${symbol[type] ?? symbol.revolute}${COMBINING[kind]}${sub(i + 1)}`;
 }
 
 export function jointSymbol(type) {

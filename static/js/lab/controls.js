@@ -1,5 +1,6 @@
-// The joint sliders: per joint three rows θ, θ̇, θ̈ (q, qd, qdd in code), each a range slider (SI
-// values) and a text field (display units: degrees or radians for revolute joints, metres for prismatic ones).
+// The joint sliders: per joint three rows θ, θ̇, θ̈ (d, ḋ, d̈ for a prismatic joint; q, qd, qdd in
+// code), each a range slider (SI values) and a text field (display units: degrees or radians for
+// revolute joints, metres for prismatic ones).
 //
 // Sliders carry the test hooks `data-kind="q|qd|qdd" data-joint="i"` and hold SI values, so a test
 // can set them without knowing the unit switch. A typed value is kept exactly, even outside the
@@ -130,7 +131,7 @@ export class JointControls {
       block.querySelector(".joint-title").textContent = t("lab.joint", { i: i + 1 });
       for (const kind of KINDS) {
         const { label, slider, field } = this.rows[i][kind];
-        tex(label, jointTex(this.notation, kind, i), { fallback: jointPlain(this.notation, kind, i) });
+        tex(label, jointTex(this.notation, kind, i, joint.type), { fallback: jointPlain(this.notation, kind, i, joint.type) });
         const name = `${t("lab.joint", { i: i + 1 })}, ${t(`lab.kind.${kind}`)}`;
         slider.setAttribute("aria-label", name);
         field.setAttribute("aria-label", name);
