@@ -234,8 +234,9 @@ def test_sim_gravity_compensation_floats_and_pause_stops_time(page, shot):
 
 
 def test_sim_new_source_mid_run_keeps_clock_and_energies(page, shot):
-    """PD control switched on while the arm falls (friction on): an update, the run carries on —
-    time, the friction loss and the work keep growing from where they were."""
+    """Gravity compensation switched on while the arm falls (friction on): an update, the run carries
+    on — time, the friction loss and the work go on from where they were, so the balance
+    e_kin + e_pot + E_R − W stays flat across the change (a reset of E_R or W would jump by joules)."""
     sent = sim_actions(page)
     open_lab(page, "/lab/planar-3r?mode=sim&q=0.4,0.6,-0.3&qd=0,0,0")
     sim_ready(page)
@@ -243,22 +244,23 @@ def test_sim_new_source_mid_run_keeps_clock_and_energies(page, shot):
     page.click('[data-sim-action="play"]')
     wait_sim_time(page, 1.0)
     loss_before = series_attr(page, "energy", "friction_loss", "data-last")
-    assert loss_before > 0, "friction took energy out while the arm fell"
+    assert loss_before > 0.5, "friction took energy out while the arm fell"
     t_before = sim_time(page)
     n_sent = len(sent)
-    page.select_option('[data-sim-setting="source"]', "pd")
+    page.select_option('[data-sim-setting="source"]', "gravity")
     wait_sim_time(page, t_before + 0.8)
     new = sent[n_sent:]
     assert [m["action"] for m in new] == ["update"], new
-    assert new[0]["source"]["kind"] == "pd" and "q" not in new[0] and "qd" not in new[0]
+    assert new[0]["source"]["kind"] == "gravity" and "q" not in new[0] and "qd" not in new[0]
     assert page.locator('[data-sim="status"]').get_attribute("data-status") == "playing"
     assert series_attr(page, "energy", "friction_loss", "data-last") > loss_before
     assert series_attr(page, "energy", "friction_loss", "data-min") == pytest.approx(0, abs=1e-9), (
         "the plot still shows the run from t = 0"
     )
-    assert abs(series_attr(page, "energy", "work_in", "data-last")) > 0, "the PD drives put work in"
-    assert page.locator(".drift-line").get_attribute("data-verdict") in ("flat", "small")
-    shot(page, "pd-mid-run")
+    assert abs(series_attr(page, "energy", "work_in", "data-last")) > 0.5, "τ = g(θ) does work on the arm"
+    drift = float(page.locator('[data-sim="drift"]').get_attribute("data-value"))
+    assert drift < 1e-6, f"the balance across the update drifted by {drift}"
+    shot(page, "gravity-mid-run")
     assert not page.js_errors
 
 
