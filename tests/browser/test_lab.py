@@ -354,3 +354,14 @@ def test_the_mode_api_is_what_static_readme_documents(page):
     settled(page)
     members = set(page.evaluate("() => Object.keys(window.robodynLab)"))
     assert members == documented
+
+
+def test_joint_variable_symbols(page):
+    """θ for revolute joints, d for the prismatic one (Stanford arm joint 3), in both languages."""
+    open_lab(page, "/lab/stanford-arm?lang=en")
+    settled(page)
+    syms = page.locator(".kind-q .sym").all_inner_texts()
+    assert [s.split()[0] for s in syms] == ["θ", "θ", "d", "θ", "θ", "θ"]
+    page.click('[data-lang-button="de"]')
+    page.wait_for_function("() => document.documentElement.lang === 'de'")
+    assert page.locator(".kind-qdd .sym").nth(2).inner_text().split()[0] == "d"
