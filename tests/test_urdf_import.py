@@ -364,3 +364,19 @@ def test_a_broken_visual_or_fixed_joint_detail_does_not_refuse_the_robot():
     robot = robot_from_urdf("t", xml=xml)
     assert robot.visual_model.ngeoms == 1  # the sphere; the box with two sizes is dropped
     assert "link 'l1': <box size>: expected 3 finite numbers" in robot.meta["warnings"][0]
+
+
+def test_a_cycle_of_joints_is_refused_not_a_hang():
+    xml = (
+        '<robot name="r"><link name="a"/><link name="b"/><link name="c"/>'
+        + "".join(
+            f'<joint name="{n}" type="revolute"><parent link="{p}"/><child link="{c}"/>'
+            '<limit lower="0" upper="1" effort="1" velocity="1"/></joint>'
+            for n, p, c in (("j1", "b", "c"), ("j2", "c", "b"))
+        )
+        + "</robot>"
+    )
+    t0 = time.perf_counter()
+    with pytest.raises(ModelError, match="the joints form a cycle"):
+        robot_from_urdf("t", xml=xml, with_visuals=False)
+    assert time.perf_counter() - t0 < 1.0

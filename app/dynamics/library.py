@@ -2,7 +2,8 @@
 
 A ``robot.toml`` is either a DH table (see :mod:`.dh`) or, with ``source = "urdf"``, a pointer to a
 URDF: ``urdf = "package://example-robot-data/robots/..."`` (resolved in the example-robot-data
-package) or a path relative to the robot's folder, plus ``lock_joints`` and ``[poses]``.
+package) or a path relative to the robot's folder, plus ``lock_joints``, ``tip`` (the chain's tip link
+of a tree, see :mod:`.urdf_tree`) and ``[poses]``.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ def load_robot_file(toml_path: Path, *, motor: bool = False) -> Robot:
             path=path,
             name=data.get("name"),
             lock_joints=data.get("lock_joints"),
+            tip=data.get("tip"),
             poses=data.get("poses"),
             package_dirs=[str(share), str(toml_path.parent)],
             description=data.get("description"),

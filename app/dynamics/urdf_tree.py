@@ -188,6 +188,12 @@ def _structure(root: StdET.Element):
             f"the URDF has {len(roots)} root links ({', '.join(roots[:5])}): every link but one must be "
             "the child of a joint"
         )
+    for lname in link_by:  # every link must hang off the root: no cycles
+        cur, steps = lname, 0
+        while cur in parent_of:
+            cur, steps = parent_of[cur][1], steps + 1
+            if steps > len(link_by):
+                raise ModelError(f"the joints form a cycle through link '{lname}'; a URDF is a tree")
     return name, link_by, joint_by, parent_of, children, roots[0]
 
 
