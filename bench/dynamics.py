@@ -71,7 +71,7 @@ def _round(fn, n: int) -> float:
     return (time.perf_counter() - t0) / n
 
 
-def guard_ratio(rid: str = GUARD_ROBOT, rounds: int = 41, n: int = 2000) -> tuple[float, float, float]:
+def guard_ratio(rid: str = GUARD_ROBOT, rounds: int = 400, n: int = 100) -> tuple[float, float, float]:
     """(ratio, s per NE call, s per pin.rnea call): best of ``rounds`` alternating rounds of ``n`` calls."""
     robot, q, qd, qdd, model, data = _setup(rid)
 
