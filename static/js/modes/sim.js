@@ -83,7 +83,7 @@ class SimMode {
   // ---- lifecycle ------------------------------------------------------------------------------
   start() {
     this.build();
-    this.run = new SimRun(this.api, this.panel, { onSample: (m, o) => this.sample(m, o), onError: (d) => this.onError(d) });
+    this.run = new SimRun(this.api, this.panel, { onSample: (m, o) => this.sample(m, o), onError: (d) => this.onError(d), onLost: () => this.newRun(this.q0, this.qd0) });
     this.unsub.push(this.api.onStateChange((s) => this.onPageState(s)));
     this.onLang = () => this.relabel();
     window.addEventListener("robodyn:lang", this.onLang);

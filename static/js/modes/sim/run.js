@@ -12,6 +12,9 @@
 // Frames are only passed on after the reply to the newest command ("gate"): a frame of the old
 // settings that was already on its way never lands after the reply that says what changed.
 //
+// A new session (the server forgot the old one while the socket was away) holds no run: the mode is
+// told (`onLost`) and starts a new run.
+//
 // Test hooks on the panel: data-sim-ready (the first reply arrived), data-sim-pending (the action of
 // a command whose reply is awaited).
 
@@ -27,8 +30,8 @@ export function sourceMessage(s) {
 }
 
 export class SimRun {
-  /** `onSample(msg, {reply})` for every accepted reply or frame, `onError(detail)`. */
-  constructor(api, panel, { onSample, onError }) {
+  /** `onSample(msg, {reply})` for every accepted reply or frame, `onError(detail)`, `onLost()`. */
+  constructor(api, panel, { onSample, onError, onLost }) {
     this.api = api;
     this.panel = panel;
     this.onSample = onSample;
@@ -42,6 +45,14 @@ export class SimRun {
       api.on("sim", (m) => this.onReply(m)),
       api.on("sim_frame", (m) => this.onFrame(m)),
       api.on("error", (m) => this.onError(m)),
+      api.onConnection((status) => {
+        const id = api.session?.session;
+        if (status !== "open" || !this.configured || id === this.sessionId) return;
+        this.configured = false;
+        this.playing = false;
+        this.ungate();
+        onLost();
+      }),
     ];
   }
 
@@ -79,6 +90,7 @@ export class SimRun {
       overlays,
     });
     this.configured = true;
+    this.sessionId = this.api.session?.session;
   }
 
   /** New settings for the current run (only the fields given). */
