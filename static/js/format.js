@@ -1,5 +1,7 @@
 // Number formatting for tables and fields (SI inside, rounded only for display).
 
+import { sup } from "./notation.js";
+
 const MINUS = "\u2212";
 
 /**
@@ -56,4 +58,21 @@ export function parseNumber(text) {
   const s = String(text).trim().replace(",", ".").replace(MINUS, "-");
   if (s === "" || !/^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/.test(s)) return NaN;
   return Number(s);
+}
+
+/** A number with 4 significant digits, a real minus sign and no "−0" (the stepper's results). */
+export function fmt4(x) {
+  if (!Number.isFinite(x)) return String(x);
+  if (Math.abs(x) < 5e-13) return "0";
+  let s = Math.abs(x) >= 1e5 || Math.abs(x) < 1e-3 ? sci(x, 3) : String(Number(x.toPrecision(4)));
+  if (s === "-0") s = "0";
+  return s.replace("-", MINUS);
+}
+
+/** Scientific notation for display: −7.11 × 10⁻¹⁵ (exact zero stays "0"). */
+export function sci(x, digits = 2) {
+  if (!Number.isFinite(x)) return String(x);
+  if (x === 0) return "0";
+  const [m, e] = x.toExponential(digits).split("e");
+  return `${m.replace("-", MINUS)} × 10${sup(Number(e))}`;
 }

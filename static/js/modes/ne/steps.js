@@ -1,8 +1,8 @@
-// Pure helpers of the Newton–Euler stepper: step keys (deep link), plain-text symbols, number formats.
+// Pure helpers of the Newton–Euler stepper: step keys (deep link), plain-text symbols, values as TeX.
 // The quantities, their order per link (forward) and per frame (backward) and their symbols come from the
 // notation table (`N` = js/notation.js makeNotation/loadNotation).
 
-import { sup } from "../../notation.js";
+import { fmt4 } from "../../format.js";
 
 const MINUS = "\u2212";
 const SUP = "⁰¹²³⁴⁵⁶⁷⁸⁹";
@@ -38,23 +38,6 @@ export function guessIndex(key, n, N) {
 
 /** A plain-text symbol for lists and titles, e.g. ¹v̇C₁, ²f₂, τ₃. */
 export const plainSymbol = (e, N) => N.symbolPlain(e.quantity, e.index);
-
-/** A number with 4 significant digits, a real minus sign and no "−0". */
-export function fmt4(x) {
-  if (!Number.isFinite(x)) return String(x);
-  if (Math.abs(x) < 5e-13) return "0";
-  let s = Math.abs(x) >= 1e5 || Math.abs(x) < 1e-3 ? sci(x, 3) : String(Number(x.toPrecision(4)));
-  if (s === "-0") s = "0";
-  return s.replace("-", MINUS);
-}
-
-/** Scientific notation for display: −7.11 × 10⁻¹⁵ (exact zero stays "0"). */
-export function sci(x, digits = 2) {
-  if (!Number.isFinite(x)) return String(x);
-  if (x === 0) return "0";
-  const [m, e] = x.toExponential(digits).split("e");
-  return `${m.replace("-", MINUS)} × 10${sup(Number(e))}`;
-}
 
 /** A value (number, vector, matrix) as KaTeX source with 4 significant digits. */
 export function texValue(v) {

@@ -4,7 +4,8 @@
 
 import { el } from "../../shared/dom.js";
 import { texEl } from "./dom.js";
-import { fmt4, sci, texRow } from "../steps.js";
+import { fmt4, sci } from "../../../format.js";
+import { texRow } from "../steps.js";
 import { jointSymbol } from "../../../joints.js";
 
 const SUMMARY_TOL = 1e-9;

@@ -3,7 +3,8 @@
 
 import { el } from "../../shared/dom.js";
 import { texEl } from "./dom.js";
-import { fmt4, texRow, texValue } from "../steps.js";
+import { fmt4 } from "../../../format.js";
+import { texRow, texValue } from "../steps.js";
 
 export function renderResult(u, e, colour, t) {
   const r = e.result;
