@@ -16,7 +16,8 @@ from app.api.sessions import SessionManager
 from app.api.settings import Settings
 from app.dynamics import limits
 from app.dynamics.library import builtin_robot
-from app.dynamics.simulate import Simulation, SimulationError
+from app.dynamics.simulate import Simulation
+from app.dynamics.validate import SimulationError
 
 SETTINGS_JS = Path(__file__).resolve().parents[1] / "static" / "js" / "modes" / "sim" / "settings.js"
 

@@ -20,45 +20,77 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from app.dynamics.control import (
+    ComputedTorque,
+    ConstantTorque,
+    GravityCompensation,
+    PDGravityCompensation,
+    torque_source,
+)
 from app.dynamics.decomposition import decompose
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot
 from app.dynamics.newton_euler import newton_euler_tau
 from app.dynamics.simulate import (
-    ComputedTorque,
-    ConstantTorque,
-    GravityCompensation,
-    PDGravityCompensation,
     Plant,
     Simulation,
-    SimulationError,
     forward_dynamics,
     forward_dynamics_teaching,
     potential_energy_teaching,
-    torque_source,
 )
+from app.dynamics.validate import SimulationError
 
 RPR_MOTOR = {
     "id": "test-rpr-motor",
     "gravity": [0.0, 0.0, -9.81],
     "links": [
-        {"joint": "revolute", "a": 0.1, "alpha": -math.pi / 2, "d": 0.5, "mass": 3.0, "friction": 0.2,
-         "com": [0.0, 0.1, 0.0], "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]],
-         "motor": {"Jm": 2e-4, "G": 30.0, "B": 1e-4}},
-        {"joint": "prismatic", "alpha": math.pi / 2, "d": 0.2, "theta": math.pi / 2, "lower": 0.0,
-         "upper": 0.8, "mass": 2.0, "friction": 1.0, "com": [0.0, 0.0, -0.25],
-         "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]]},
-        {"joint": "revolute", "a": 0.2, "mass": 1.0, "com": [-0.1, 0.0, 0.0],
-         "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]],
-         "motor": {"Jm": 1e-4, "G": 20.0, "B": 0.0}},
+        {
+            "joint": "revolute",
+            "a": 0.1,
+            "alpha": -math.pi / 2,
+            "d": 0.5,
+            "mass": 3.0,
+            "friction": 0.2,
+            "com": [0.0, 0.1, 0.0],
+            "inertia": [[0.05, 0, 0], [0, 0.04, 0], [0, 0, 0.03]],
+            "motor": {"Jm": 2e-4, "G": 30.0, "B": 1e-4},
+        },
+        {
+            "joint": "prismatic",
+            "alpha": math.pi / 2,
+            "d": 0.2,
+            "theta": math.pi / 2,
+            "lower": 0.0,
+            "upper": 0.8,
+            "mass": 2.0,
+            "friction": 1.0,
+            "com": [0.0, 0.0, -0.25],
+            "inertia": [[0.03, 0.002, 0], [0.002, 0.03, 0], [0, 0, 0.004]],
+        },
+        {
+            "joint": "revolute",
+            "a": 0.2,
+            "mass": 1.0,
+            "com": [-0.1, 0.0, 0.0],
+            "inertia": [[0.001, 0, 0], [0, 0.004, 0], [0, 0, 0.004]],
+            "motor": {"Jm": 1e-4, "G": 20.0, "B": 0.0},
+        },
     ],
 }
 
 
 def spatial_3r():
-    links = [{"a": 0.3 + 0.05 * i, "alpha": [math.pi / 2, -math.pi / 2, 0.0][i], "d": 0.1, "mass": 1.5,
-              "com": [-0.12, 0.02, 0.03],
-              "inertia": [[0.02, 0.001, 0.0], [0.001, 0.03, 0.0], [0.0, 0.0, 0.025]]} for i in range(3)]
+    links = [
+        {
+            "a": 0.3 + 0.05 * i,
+            "alpha": [math.pi / 2, -math.pi / 2, 0.0][i],
+            "d": 0.1,
+            "mass": 1.5,
+            "com": [-0.12, 0.02, 0.03],
+            "inertia": [[0.02, 0.001, 0.0], [0.001, 0.03, 0.0], [0.0, 0.0, 0.025]],
+        }
+        for i in range(3)
+    ]
     return robot_from_dh({"id": "test-spatial-3r", "links": links, "gravity": [0.0, 0.0, -9.81]})
 
 
@@ -90,8 +122,12 @@ def test_forward_dynamics_inverts_the_equation_of_motion(name):
         qdd = forward_dynamics(robot, q, qd, tau)
         np.testing.assert_allclose(forward_dynamics_teaching(robot, q, qd, tau), qdd, rtol=1e-9, atol=1e-9)
         d = decompose(robot, q, qd, np.zeros(robot.dof))
-        np.testing.assert_allclose(np.linalg.solve(d.mass_matrix, tau - d.coriolis - d.gravity - d.friction),
-                                   qdd, rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            np.linalg.solve(d.mass_matrix, tau - d.coriolis - d.gravity - d.friction),
+            qdd,
+            rtol=1e-9,
+            atol=1e-9,
+        )
         back = newton_euler_tau(robot, q, qd, qdd) + robot.friction * qd
         np.testing.assert_allclose(back, tau, rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(decompose(robot, q, qd, qdd).tau, tau, rtol=1e-9, atol=1e-9)
@@ -111,17 +147,19 @@ def test_armature_and_friction_are_counted_once():
     # other friction and gravity given per call
     g = np.array([0.0, 0.0, -1.62])
     R = np.array([0.0, 3.0, 0.5])
-    np.testing.assert_allclose(forward_dynamics(robot, q, qd, tau, gravity=g, friction=R),
-                               forward_dynamics_teaching(robot, q, qd, tau, gravity=g, friction=R),
-                               rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        forward_dynamics(robot, q, qd, tau, gravity=g, friction=R),
+        forward_dynamics_teaching(robot, q, qd, tau, gravity=g, friction=R),
+        rtol=1e-9,
+        atol=1e-9,
+    )
 
 
 @pytest.mark.parametrize("name", ["lecture-2link", "planar-3r", "spatial-3r"])
 def test_energy_is_conserved_without_friction(name):
     robot = ROBOTS[name]()
     q0 = np.linspace(0.4, -0.3, robot.dof)
-    sim = Simulation(robot, q0, np.zeros(robot.dof), dt=1e-3, method="rk4",
-                     friction=np.zeros(robot.dof))
+    sim = Simulation(robot, q0, np.zeros(robot.dof), dt=1e-3, method="rk4", friction=np.zeros(robot.dof))
     tr = sim.run(2.0, every=10)
     assert tr.t[-1] == pytest.approx(2.0)
     scale = tr.kinetic.max()
@@ -134,16 +172,16 @@ def test_energy_is_conserved_without_friction(name):
 def test_energy_balance_with_friction_and_torque():
     robot = builtin_robot("planar-3r")
     assert robot.friction.all()
-    sim = Simulation(robot, [0.3, 0.5, -0.2], [1.0, 0.0, 0.0], dt=1e-3,
-                     torque=ConstantTorque(np.array([2.0, -1.0, 0.5])))
+    sim = Simulation(
+        robot, [0.3, 0.5, -0.2], [1.0, 0.0, 0.0], dt=1e-3, torque=ConstantTorque(np.array([2.0, -1.0, 0.5]))
+    )
     tr = sim.run(2.0, every=10)
     balance = tr.total + tr.friction_loss - tr.work_in
     assert tr.friction_loss[-1] > 0.1
     assert np.all(np.diff(tr.friction_loss) >= 0)
     assert np.abs(balance - balance[0]).max() < 1e-6 * tr.kinetic.max()
     # constant τ: its work is τᵀ(q(T) − q(0)) exactly
-    np.testing.assert_allclose(tr.work_in[-1], np.array([2.0, -1.0, 0.5]) @ (tr.q[-1] - tr.q[0]),
-                               rtol=1e-9)
+    np.testing.assert_allclose(tr.work_in[-1], np.array([2.0, -1.0, 0.5]) @ (tr.q[-1] - tr.q[0]), rtol=1e-9)
 
 
 @pytest.mark.parametrize("name", list(ROBOTS))
@@ -194,8 +232,10 @@ def test_semi_implicit_euler_converges_with_order_one():
     robot = builtin_robot("lecture-2link")
     q0, qd0 = np.array([0.3, 0.5]), np.zeros(2)
     q_ref, _ = _rk4_reference(robot, q0, qd0, 0.4, 1e-4)
-    errs = [np.abs(Simulation(robot, q0, qd0, dt=dt, method="semi-implicit-euler").advance(0.4).q
-                   - q_ref).max() for dt in (2e-3, 1e-3, 5e-4)]
+    errs = [
+        np.abs(Simulation(robot, q0, qd0, dt=dt, method="semi-implicit-euler").advance(0.4).q - q_ref).max()
+        for dt in (2e-3, 1e-3, 5e-4)
+    ]
     assert errs[0] > errs[1] > errs[2]
     for a, b in itertools.pairwise(errs):
         assert 1.6 < a / b < 2.5, errs
@@ -206,8 +246,9 @@ def test_computed_torque_follows_the_exact_error_dynamics():
     w = 5.0
     q0, qd0 = np.array([0.0, 0.5, -0.5]), np.array([0.5, 0.0, -1.0])
     target = np.array([1.0, -0.2, 0.4])
-    sim = Simulation(robot, q0, qd0, dt=1e-3, torque=ComputedTorque(target, w * w * np.ones(3),
-                                                                    2 * w * np.ones(3)))
+    sim = Simulation(
+        robot, q0, qd0, dt=1e-3, torque=ComputedTorque(target, w * w * np.ones(3), 2 * w * np.ones(3))
+    )
     e0, ed0 = target - q0, -qd0
     for _ in range(4):
         s = sim.advance(0.25)
@@ -236,8 +277,9 @@ def test_energies_match_pinocchio_and_the_lecture_frames(name):
         assert ep == pytest.approx(pin.computePotentialEnergy(model, data, q), abs=1e-12)
         assert potential_energy_teaching(robot, q) == pytest.approx(ep, abs=1e-9)
         assert teaching.potential_energy(q) == pytest.approx(ep, abs=1e-9)
-        assert plant.kinetic_energy(q, qd) == pytest.approx(pin.computeKineticEnergy(model, data, q, qd),
-                                                            rel=1e-12)
+        assert plant.kinetic_energy(q, qd) == pytest.approx(
+            pin.computeKineticEnergy(model, data, q, qd), rel=1e-12
+        )
 
 
 def test_torque_sources_and_settings():
@@ -245,12 +287,16 @@ def test_torque_sources_and_settings():
     plant = Plant(robot)
     q, qd = np.array([0.2, 0.3]), np.array([0.1, -0.1])
     assert np.all(torque_source("zero", 2)(0.0, q, qd, plant) == 0)
-    np.testing.assert_allclose(torque_source("gravity", 2)(0.0, q, qd, plant),
-                               newton_euler_tau(robot, q, np.zeros(2), np.zeros(2)), atol=1e-12)
+    np.testing.assert_allclose(
+        torque_source("gravity", 2)(0.0, q, qd, plant),
+        newton_euler_tau(robot, q, np.zeros(2), np.zeros(2)),
+        atol=1e-12,
+    )
     np.testing.assert_allclose(torque_source("constant", 2, tau=[1, 2])(0.0, q, qd, plant), [1, 2])
     ct = torque_source("computed-torque", 2, q_target=q)
-    np.testing.assert_allclose(forward_dynamics(robot, q, np.zeros(2), ct(0.0, q, np.zeros(2), plant)),
-                               0.0, atol=1e-12)
+    np.testing.assert_allclose(
+        forward_dynamics(robot, q, np.zeros(2), ct(0.0, q, np.zeros(2), plant)), 0.0, atol=1e-12
+    )
     for bad in (dict(dt=0.0), dict(dt=1.0), dict(method="euler-explicit")):
         with pytest.raises(SimulationError):
             Simulation(robot, **bad)

@@ -16,8 +16,8 @@ Two implementations that must agree:
 :class:`Simulation` keeps one robot's state (t, θ, θ̇) so a lab session can step it live, with a
 fixed step ``dt`` (s, within :data:`.limits.DT_MIN` … :data:`.limits.DT_MAX`) and either the
 semi-implicit (symplectic) Euler method or classical RK4, and
-a torque source (:class:`ZeroTorque`, :class:`ConstantTorque`, :class:`GravityCompensation`,
-:class:`PDGravityCompensation`, :class:`ComputedTorque`). It books the energies: kinetic
+a torque source (:mod:`.control`: zero, constant, gravity compensation, PD + gravity compensation,
+computed torque). It books the energies: kinetic
 ½θ̇ᵀM(θ)θ̇, potential −Σ m_i gᵀ c_i (pinocchio's ``computePotentialEnergy``; the teaching twin sums
 over the lecture frames), the energy lost to friction ∫θ̇ᵀRθ̇ dt and the work done by the drives
 ∫τᵀθ̇ dt, so that e_kin + e_pot + lost − work stays constant. :meth:`Simulation.update` changes dt,
@@ -33,23 +33,20 @@ from __future__ import annotations
 import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal, Protocol
+from typing import Literal
 
 import numpy as np
 import pinocchio as pin
 
 from . import limits
 from .chain import Robot, frame_poses
+from .control import TorqueSource, ZeroTorque
 from .decomposition import Workspace, decompose_teaching, mass_matrix, workspace
-from .validate import StateError
+from .validate import SimulationError, StateError, check_vector
 
 Method = Literal["rk4", "semi-implicit-euler"]
 Dynamics = Literal["pinocchio", "teaching"]
 METHODS: tuple[str, ...] = ("rk4", "semi-implicit-euler")
-
-
-class SimulationError(StateError):
-    """The simulation cannot go on (bad settings, or the state stopped being finite)."""
 
 
 #: :meth:`Simulation.update`: leave this setting as it is
@@ -172,120 +169,6 @@ class Plant:
         if self.dynamics == "teaching":
             return potential_energy_teaching(self.robot, q, self.gravity)
         return float(pin.computePotentialEnergy(self.work.model, self.work.data, q))
-
-
-# ---------------------------------------------------------------------------------------------
-# torque sources
-
-
-class TorqueSource(Protocol):
-    """τ(t, θ, θ̇) for the drives (N·m or N); may use the plant's model terms."""
-
-    def __call__(self, t: float, q: np.ndarray, qd: np.ndarray, plant: Plant) -> np.ndarray: ...
-
-
-def _gain(name: str, k, n: int) -> np.ndarray:
-    v = np.broadcast_to(np.asarray(k, dtype=float), (n,)).copy()
-    if not np.all(np.isfinite(v)) or np.any(v < 0):
-        raise SimulationError(f"{name} must be finite and ≥ 0, got {k!r}")
-    return v
-
-
-def _target(name: str, x, n: int) -> np.ndarray:
-    v = np.asarray(x, dtype=float)
-    if v.shape != (n,) or not np.all(np.isfinite(v)):
-        raise SimulationError(f"{name} must have {n} finite entries, got {x!r}")
-    return v
-
-
-@dataclass(frozen=True)
-class ZeroTorque:
-    """τ = 0: the arm moves under gravity (and friction) alone."""
-
-    def __call__(self, t, q, qd, plant):
-        return np.zeros(plant.dof)
-
-
-@dataclass(frozen=True)
-class ConstantTorque:
-    """τ = const (N·m or N)."""
-
-    tau: np.ndarray
-
-    def __call__(self, t, q, qd, plant):
-        return np.asarray(self.tau, dtype=float).copy()
-
-
-@dataclass(frozen=True)
-class GravityCompensation:
-    """τ = g(θ): holds any pose against gravity (the arm keeps its velocity, less friction)."""
-
-    def __call__(self, t, q, qd, plant):
-        return plant.gravity_torque(q)
-
-
-@dataclass(frozen=True)
-class PDGravityCompensation:
-    """τ = K_p (θ_d − θ) − K_d θ̇ + g(θ): a PD controller with gravity compensation (gains per joint:
-    K_p in N·m/rad or N/m, K_d in N·m·s/rad or N·s/m)."""
-
-    q_target: np.ndarray
-    kp: np.ndarray
-    kd: np.ndarray
-
-    def __call__(self, t, q, qd, plant):
-        return self.kp * (self.q_target - q) - self.kd * qd + plant.gravity_torque(q)
-
-
-@dataclass(frozen=True)
-class ComputedTorque:
-    """Computed-torque control towards a target pose: τ = M(θ)(θ̈_d + K_d(θ̇_d − θ̇) + K_p(θ_d − θ))
-    + n(θ, θ̇) + g(θ) + Rθ̇, so that with an exact model the error e = θ_d − θ obeys
-    ë + K_d ė + K_p e = 0 joint by joint (K_p in 1/s², K_d in 1/s)."""
-
-    q_target: np.ndarray
-    kp: np.ndarray
-    kd: np.ndarray
-    qd_target: np.ndarray | None = None
-    qdd_target: np.ndarray | None = None
-
-    def __call__(self, t, q, qd, plant):
-        n = plant.dof
-        qd_t = np.zeros(n) if self.qd_target is None else self.qd_target
-        qdd_t = np.zeros(n) if self.qdd_target is None else self.qdd_target
-        v = qdd_t + self.kd * (qd_t - qd) + self.kp * (self.q_target - q)
-        return plant.mass_matrix(q) @ v + plant.bias(q, qd) + plant.friction_torque(qd)
-
-
-TORQUE_SOURCES: tuple[str, ...] = ("zero", "constant", "gravity", "pd", "computed-torque")
-
-
-def torque_source(kind: str, dof: int, **params) -> TorqueSource:
-    """A torque source by name (for the lab's controls):
-
-    * ``"zero"``; ``"constant"`` with ``tau``; ``"gravity"`` (gravity compensation);
-    * ``"pd"`` with ``q_target``, ``kp`` (default 50), ``kd`` (default 10) — PD + gravity compensation;
-    * ``"computed-torque"`` with ``q_target``, ``kp`` (default 25 1/s²), ``kd`` (default 10 1/s).
-    """
-    if kind == "zero":
-        return ZeroTorque()
-    if kind == "constant":
-        return ConstantTorque(_target("tau", params.get("tau", np.zeros(dof)), dof))
-    if kind == "gravity":
-        return GravityCompensation()
-    if kind == "pd":
-        return PDGravityCompensation(
-            _target("q_target", params.get("q_target"), dof),
-            _gain("kp", params.get("kp", 50.0), dof),
-            _gain("kd", params.get("kd", 10.0), dof),
-        )
-    if kind == "computed-torque":
-        return ComputedTorque(
-            _target("q_target", params.get("q_target"), dof),
-            _gain("kp", params.get("kp", 25.0), dof),
-            _gain("kd", params.get("kd", 10.0), dof),
-        )
-    raise SimulationError(f"unknown torque source {kind!r}; expected one of {', '.join(TORQUE_SOURCES)}")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -448,8 +331,11 @@ class Simulation:
     def reset(self, q0: Sequence[float] | None = None, qd0: Sequence[float] | None = None) -> SimState:
         """Start again at t = 0 from θ0 (default: zero pose) and θ̇0 (default: rest)."""
         n = self.robot.dof
-        q = np.zeros(n) if q0 is None else _target("q0", q0, n)
-        qd = np.zeros(n) if qd0 is None else _target("qd0", qd0, n)
+        try:
+            q = np.zeros(n) if q0 is None else check_vector("q0", q0, n)
+            qd = np.zeros(n) if qd0 is None else check_vector("qd0", qd0, n)
+        except StateError as exc:
+            raise SimulationError(str(exc)) from None
         with self._lock:
             self._t, self._q, self._qd = 0.0, q.copy(), qd.copy()
             self._loss = self._work = 0.0
@@ -599,22 +485,13 @@ def simulate(
 __all__ = [
     "KEEP",
     "METHODS",
-    "TORQUE_SOURCES",
-    "ComputedTorque",
-    "ConstantTorque",
     "Energies",
-    "GravityCompensation",
-    "PDGravityCompensation",
     "Plant",
     "SimState",
     "Simulation",
-    "SimulationError",
-    "TorqueSource",
     "Trajectory",
-    "ZeroTorque",
     "forward_dynamics",
     "forward_dynamics_teaching",
     "potential_energy_teaching",
     "simulate",
-    "torque_source",
 ]

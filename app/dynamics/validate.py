@@ -15,6 +15,10 @@ class StateError(ValueError):
     """A joint state (q, q̇, q̈, τ, gravity, friction, tool load) that cannot be used."""
 
 
+class SimulationError(StateError):
+    """The simulation cannot go on (bad settings or gains, or the state stopped being finite)."""
+
+
 def check_mass(link_name: str, mass: float, massless: bool = False) -> float:
     """A link's mass in kg: finite and > 0, or exactly 0 where the link is massless by design."""
     try:

@@ -11,8 +11,9 @@ from __future__ import annotations
 import numpy as np
 
 from app.dynamics import limits
-from app.dynamics.simulate import KEEP, Simulation, SimulationError, torque_source
-from app.dynamics.validate import StateError
+from app.dynamics.control import torque_source
+from app.dynamics.simulate import KEEP, Simulation
+from app.dynamics.validate import SimulationError, StateError
 
 from .. import service
 from ..state import State, parse_message, parse_overlays, switches
