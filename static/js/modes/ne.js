@@ -9,7 +9,7 @@
 // (pass.quantity.index, e.g. forward.vd.1) follows the step shown.
 //
 // Modules in ne/: stepper.js (protocol, navigation, URL key, render of a step), playback.js, keys.js,
-// export.js, steps.js (step keys, symbols, number formats), strings.js (UI strings), render/* (layout,
+// export.js, steps.js (step keys, symbols, values as TeX), strings.js (UI strings), render/* (layout,
 // navigation, result and inputs, side boxes and summary, equations).
 
 import { addStrings } from "../i18n.js";
