@@ -105,3 +105,25 @@ def test_the_socket_closing_starts_the_idle_clock(client):
         assert manager.expire(now=time.monotonic() + 1) == 0, "an open socket keeps its session"
     assert s.connections == 0 and time.monotonic() - s.touched < 5
     assert manager.get(info["session"]) is s
+
+
+def test_the_socket_dispatches_on_the_mode_registry(client):
+    """Every message type of app.api.modes.MODES is answered by its mode; any other type is refused
+    with the list of types, and the socket stays usable."""
+    from app.api.modes import MODES
+
+    assert list(MODES) == ["state", "stepper", "sim"]
+    info = client.post("/api/sessions", json={"robot": "pendulum"}).json()
+    state = {"q": [0.2], "qd": [0.0], "qdd": [0.0]}
+    with client.websocket_connect(info["ws"]) as ws:
+        ws.send_text(json.dumps({"type": "magic", "seq": 1}))
+        err = json.loads(ws.receive_text())
+        ws.send_text(json.dumps({"type": "state", "seq": 2, **state}))
+        dyn = json.loads(ws.receive_text())
+        ws.send_text(json.dumps({"type": "stepper", "seq": 3, **state, "step": 0}))
+        step = json.loads(ws.receive_text())
+    assert err["type"] == "error" and "'state', 'stepper', 'sim'" in err["detail"]
+    assert dyn["type"] == "dynamics" and dyn["seq"] == 2
+    assert step["type"] == "stepper" and step["step"] == 0 and step["colours"]["vd"].startswith("#")
+    s = client.app.state.sessions.get(info["session"])
+    assert s.modes["stepper"].step == 0 and s.modes["stepper"].hides_torque_arcs
