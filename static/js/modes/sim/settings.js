@@ -1,7 +1,7 @@
 // The simulation's choices as the page offers them, in one place: torque sources, integrators, time
-// steps and speeds. The server has its own, authoritative limits (app/dynamics/simulate.py, the
-// `sim` handler): these lists only say what the controls offer, so dt ≥ 0.5 ms and speed ≤ 2× hold
-// on the page because no other value can be picked.
+// steps and speeds. The server's limits are authoritative (app/dynamics/limits.py, also sent as
+// `limits` with a new session): these lists only say what the controls offer, and they span exactly
+// that range (dt 0.5 … 5 ms, speed 0.1 … 2×; tests/test_limits.py checks it).
 
 import { getLang } from "../../i18n.js";
 
