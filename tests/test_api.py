@@ -77,14 +77,16 @@ def test_gravity_friction_and_tool_load_options(client):
     b = body(robot, 1, tool_load={"force": [0, -10, 0], "moment": [0, 0, 0]})
     d = client.post("/api/robots/lecture-2link/dynamics", json=b).json()
     assert np.abs(d["tool"]).max() > 1
-    assert_close(d["tau"], sum(np.array(d[k]) for k in ("inertial", "coriolis", "gravity", "friction",
-                                                        "tool")))
+    assert_close(
+        d["tau"], sum(np.array(d[k]) for k in ("inertial", "coriolis", "gravity", "friction", "tool"))
+    )
 
 
 def test_lecture_robot_default_gravity_points_down_y0(client):
     # stretched along x0, at rest: the gravity torque holds both masses (y0 up, g = 9.81)
-    d = client.post("/api/robots/lecture-2link/dynamics",
-                    json={"q": [0, 0], "qd": [0, 0], "qdd": [0, 0]}).json()
+    d = client.post(
+        "/api/robots/lecture-2link/dynamics", json={"q": [0, 0], "qd": [0, 0], "qdd": [0, 0]}
+    ).json()
     assert_close(d["gravity"], [9.81 * (1 * 0.5 + 1 * 1.5), 9.81 * 1 * 0.5])  # m1·a1/2 + m2·(a1 + a2/2)
 
 
@@ -118,10 +120,14 @@ def test_forward_dynamics_inverts_inverse_dynamics(client):
 
 
 def test_post_dh_robot_then_use_it(client):
-    table = {"name": "my arm", "gravity": [0, -9.81, 0], "links": [
-        {"joint": "revolute", "a": 0.5, "mass": 2.0, "com": [-0.25, 0, 0]},
-        {"joint": "prismatic", "a": 0.0, "alpha": 1.5707963, "mass": 1.0, "lower": 0, "upper": 0.5},
-    ]}
+    table = {
+        "name": "my arm",
+        "gravity": [0, -9.81, 0],
+        "links": [
+            {"joint": "revolute", "a": 0.5, "mass": 2.0, "com": [-0.25, 0, 0]},
+            {"joint": "prismatic", "a": 0.0, "alpha": 1.5707963, "mass": 1.0, "lower": 0, "upper": 0.5},
+        ],
+    }
     r = client.post("/api/robots", json={"dh": table})
     assert r.status_code == 201, r.text
     rid = r.json()["id"]
@@ -168,8 +174,9 @@ def test_bad_state_gives_422_with_message(client, b, message):
 @pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity"])
 def test_nan_and_inf_are_rejected(client, literal):
     text = f'{{"q": [0, {literal}], "qd": [0, 0], "qdd": [0, 0]}}'
-    r = client.post("/api/robots/lecture-2link/dynamics", content=text,
-                    headers={"content-type": "application/json"})
+    r = client.post(
+        "/api/robots/lecture-2link/dynamics", content=text, headers={"content-type": "application/json"}
+    )
     assert r.status_code == 422
     assert "not a finite number" in r.json()["detail"]
 
@@ -183,15 +190,21 @@ def test_unknown_robot_is_404(client):
 
 
 def test_oversized_body_is_413(client):
-    r = client.post("/api/robots", content=b'{"urdf": "' + b"x" * 5_000_000 + b'"}',
-                    headers={"content-type": "application/json"})
+    r = client.post(
+        "/api/robots",
+        content=b'{"urdf": "' + b"x" * 5_000_000 + b'"}',
+        headers={"content-type": "application/json"},
+    )
     assert r.status_code == 413
     assert "larger than" in r.json()["detail"]
 
 
 def test_malformed_json_is_422(client):
-    r = client.post("/api/robots/lecture-2link/dynamics", content="{not json",
-                    headers={"content-type": "application/json"})
+    r = client.post(
+        "/api/robots/lecture-2link/dynamics",
+        content="{not json",
+        headers={"content-type": "application/json"},
+    )
     assert r.status_code == 422
 
 
@@ -216,9 +229,16 @@ def test_hostile_urdf_over_http(client):
     for xml in (BILLION_LAUGHS, EXTERNAL, urdf(400)):
         r = client.post("/api/robots", json={"urdf": xml})
         assert r.status_code == 422, r.text
-    r = client.post("/api/robots", json={"urdf": urdf(
-        2, visual='<visual><geometry><mesh filename="package://example-robot-data/../../../../etc/passwd"/>'
-                  "</geometry></visual>")})
+    r = client.post(
+        "/api/robots",
+        json={
+            "urdf": urdf(
+                2,
+                visual='<visual><geometry><mesh filename="package://example-robot-data/../../../../etc/passwd"/>'
+                "</geometry></visual>",
+            )
+        },
+    )
     # a mesh outside the app's robot folders is never read: the robot loads without it, and says so
     assert r.status_code == 201 and "do not resolve" in r.json()["warnings"][0]
     # the server keeps serving everyone else
@@ -228,8 +248,13 @@ def test_hostile_urdf_over_http(client):
 def test_openapi_docs(client):
     assert client.get("/docs").status_code == 200
     spec = client.get("/openapi.json").json()
-    for path in ("/api/robots", "/api/robots/{robot_id}", "/api/robots/{robot_id}/dynamics",
-                 "/api/robots/{robot_id}/rnea", "/api/robots/{robot_id}/forward-dynamics"):
+    for path in (
+        "/api/robots",
+        "/api/robots/{robot_id}",
+        "/api/robots/{robot_id}/dynamics",
+        "/api/robots/{robot_id}/rnea",
+        "/api/robots/{robot_id}/forward-dynamics",
+    ):
         assert path in spec["paths"]
 
 
@@ -243,8 +268,7 @@ def test_session_websocket_matches_dynamics_endpoint(client):
     robot = builtin_robot("panda")
     b = body(robot, 5)
     with client.websocket_connect(info["ws"]) as ws:
-        ws.send_text(json.dumps({"type": "state", "seq": 1, **b, "gravity_on": True,
-                                 "friction_on": True}))
+        ws.send_text(json.dumps({"type": "state", "seq": 1, **b, "gravity_on": True, "friction_on": True}))
         reply = json.loads(ws.receive_text())
         assert reply["type"] == "dynamics" and reply["seq"] == 1
         ref = client.post("/api/robots/panda/dynamics", json=b).json()
@@ -310,8 +334,10 @@ def test_lagrange_endpoint_equals_dynamics(client):
 def test_lagrange_refuses_large_robots(client):
     r = client.post("/api/robots/panda/lagrange", json={"q": [0] * 7, "qd": [0] * 7, "qdd": [0] * 7})
     assert r.status_code == 422 and r.json()["detail"]
-    r = client.post("/api/robots/lecture-2link/lagrange",
-                    json={"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "gravity": [0, 0, 0]})
+    r = client.post(
+        "/api/robots/lecture-2link/lagrange",
+        json={"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "gravity": [0, 0, 0]},
+    )
     assert r.status_code == 422
 
 

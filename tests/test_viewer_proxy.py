@@ -42,11 +42,20 @@ def test_viewer_page_and_socket_through_the_proxy(client):
         first = ws.receive_bytes()  # viser talks to us through the proxy (its own framing)
         assert len(first) > 0
         # viser counts a client as connected once it reports its camera: this must pass the proxy
-        camera = ViewerCameraMessage(wxyz=(1.0, 0.0, 0.0, 0.0), position=(3.0, 0.0, 1.0), fov=1.0,
-                                     near=0.01, far=100.0, image_height=480, image_width=640,
-                                     look_at=(0.0, 0.0, 0.0), up_direction=(0.0, 0.0, 1.0))
-        ws.send_bytes(msgspec.msgpack.encode({"type": "ViewerCameraMessage",
-                                              **camera.as_serializable_dict()}))
+        camera = ViewerCameraMessage(
+            wxyz=(1.0, 0.0, 0.0, 0.0),
+            position=(3.0, 0.0, 1.0),
+            fov=1.0,
+            near=0.01,
+            far=100.0,
+            image_height=480,
+            image_width=640,
+            look_at=(0.0, 0.0, 0.0),
+            up_direction=(0.0, 0.0, 1.0),
+        )
+        ws.send_bytes(
+            msgspec.msgpack.encode({"type": "ViewerCameraMessage", **camera.as_serializable_dict()})
+        )
         for _ in range(100):
             if client.get(f"/api/sessions/{sid}/scene").json().get("connected"):
                 break
@@ -57,8 +66,9 @@ def test_viewer_page_and_socket_through_the_proxy(client):
         infra.register_handler(ShareUrlRequest, lambda client_id, msg: seen.append(msg))
         infra.register_handler(ViewerCameraMessage, lambda client_id, msg: seen.append(msg))
         ws.send_bytes(msgspec.msgpack.encode({"type": "ShareUrlRequest"}))  # dropped: no public tunnel
-        ws.send_bytes(msgspec.msgpack.encode({"type": "ViewerCameraMessage",
-                                              **camera.as_serializable_dict()}))
+        ws.send_bytes(
+            msgspec.msgpack.encode({"type": "ViewerCameraMessage", **camera.as_serializable_dict()})
+        )
         for _ in range(100):
             if seen:
                 break
