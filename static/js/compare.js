@@ -13,7 +13,8 @@ import { initI18n, t, bindLangButtons, apply as applyI18n } from "./i18n.js";
 import { registerStrings } from "./modes/shared/strings.js";
 import { api } from "./api.js";
 import { tex } from "./math.js";
-import { el, int, sig } from "./modes/shared/dom.js";
+import { el } from "./modes/shared/dom.js";
+import { int, sig } from "./format.js";
 import { LogPlot } from "./modes/shared/plot.js";
 
 const STRINGS = {

@@ -76,3 +76,19 @@ export function sci(x, digits = 2) {
   const [m, e] = x.toExponential(digits).split("e");
   return `${m.replace("-", MINUS)} × 10${sup(Number(e))}`;
 }
+
+/** About `digits` significant digits with a real minus sign; tiny or huge magnitudes as sci(). */
+export function sig(v, digits = 4) {
+  if (!Number.isFinite(v)) return String(v);
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  if (a >= 1e6 || a < 1e-3) return sci(v, Math.max(0, digits - 1));
+  return String(Number(v.toPrecision(digits))).replace("-", MINUS);
+}
+
+/** An integer with thin-space thousands separators (1 234 567). */
+export function int(v) {
+  return String(Math.round(v))
+    .replace(/\B(?=(\d{3})+(?!\d))/g, "\u2009")
+    .replace("-", MINUS);
+}

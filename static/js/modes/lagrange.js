@@ -20,7 +20,8 @@ import { registerStrings } from "./shared/strings.js";
 import { api as http, ApiError } from "../api.js";
 import { tex } from "../math.js";
 import { loadNotation } from "../notation.js";
-import { el, tr, ensureModesCss, copyText, sig, sci, int } from "./shared/dom.js";
+import { el, tr, ensureModesCss, copyText } from "./shared/dom.js";
+import { sig, sci, int } from "../format.js";
 
 const stringsReady = registerStrings({
   en: {
@@ -438,7 +439,7 @@ class LagrangeMode {
     const n = this.n;
     const unit = (i) => this.N.unit("tau", this.robot.joints[i].type === "prismatic");
     const cell = (attr, key, i, v, extra = {}) => el("td", { class: "num", dataset: { [attr]: key, joint: String(i), value: String(v), ...extra }, text: sig(v, 6) });
-    const diffCell = (key, i, v) => el("td", { class: "num diff", dataset: { diff: key, joint: String(i), value: String(v) }, text: sci(v, 2) });
+    const diffCell = (key, i, v) => el("td", { class: "num diff", dataset: { diff: key, joint: String(i), value: String(v) }, text: sci(v, 1) });
     const head = (...keys) => el("thead", {}, el("tr", {}, ...keys.map((k) => (k.startsWith("lg.") ? tr("th", k, t) : el("th", { html: k })))));
     let maxDiff = 0;
     const neMinusR = ne.tau.map((v, i) => v - ne.friction[i]);
@@ -475,7 +476,7 @@ class LagrangeMode {
     })));
     maxDiff = Math.max(maxDiff, maxM);
     const mBox = el("div", { class: "lg-m" }, tr("h4", "lg.eval.M", t), el("table", { class: "lg-table lg-matrix", dataset: { lgTable: "M" } }, el("tbody", {}, ...mRows)),
-      el("p", { class: "hint", dataset: { diff: "M", value: String(maxM) }, text: `max |ΔM| = ${sci(maxM, 2)}` }));
+      el("p", { class: "hint", dataset: { diff: "M", value: String(maxM) }, text: `max |ΔM| = ${sci(maxM, 1)}` }));
     const scale = Math.max(1, ...lg.tau.map(Math.abs), ...ne.tau.map(Math.abs));
     const agree = maxDiff <= 1e-9 * scale;
     const stateText = `θ = (${body.q.map((v) => sig(v, 4)).join(", ")}), θ̇ = (${body.qd.map((v) => sig(v, 4)).join(", ")}), θ̈ = (${body.qdd.map((v) => sig(v, 4)).join(", ")})`;
@@ -488,7 +489,7 @@ class LagrangeMode {
         partTable("g", lg.gravity, ne.gravity, "g"),
         mBox),
       el("p", { class: `lg-verdict ${agree ? "ok" : "bad"}`, dataset: { lgMaxDiff: String(maxDiff), agree: String(agree) } },
-        `${t("lg.eval.max", { v: sci(maxDiff, 2) })} — ${agree ? t("lg.eval.agree") : t("lg.eval.disagree", { v: sci(maxDiff, 2) })}`),
+        `${t("lg.eval.max", { v: sci(maxDiff, 1) })} — ${agree ? t("lg.eval.agree") : t("lg.eval.disagree", { v: sci(maxDiff, 1) })}`),
       el("p", { class: "hint", text: `${t("lg.friction_note")} ${t("lg.eval.gravity_note")}` }),
     );
     this.evalEl.hidden = false;

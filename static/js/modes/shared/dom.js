@@ -1,4 +1,4 @@
-// Small DOM helpers shared by the lab modes (sim, lagrange) and the comparison page.
+// Small DOM helpers shared by the lab modes, the comparison page and the lessons (numbers: js/format.js).
 
 /** `el("div", {class: "x", dataset: {k: "v"}, text: "…"}, child, …)`: an element with attributes. */
 export function el(tag, attrs = {}, ...children) {
@@ -56,35 +56,4 @@ export async function copyText(text) {
   }
   ta.remove();
   return ok;
-}
-
-const MINUS = "\u2212";
-
-/** A number with about `digits` significant digits, a real minus sign; exponent form when tiny/huge. */
-export function sig(v, digits = 4) {
-  if (!Number.isFinite(v)) return String(v);
-  if (v === 0) return "0";
-  const a = Math.abs(v);
-  let s;
-  if (a >= 1e6 || a < 1e-3) s = v.toExponential(Math.max(0, digits - 2));
-  else s = Number(v.toPrecision(digits)).toString();
-  return s.replace("-", MINUS);
-}
-
-/** Exponent form "1.2·10⁻⁹" for small differences and drifts (0 stays "0"). */
-export function sci(v, digits = 2) {
-  if (!Number.isFinite(v)) return String(v);
-  if (v === 0) return "0";
-  const [m, e] = v.toExponential(digits - 1).split("e");
-  const exp = Number(e);
-  if (exp >= -2 && exp <= 3) return sig(v, digits + 1);
-  const sup = String(exp).replace(/[-0-9]/g, (c) => "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"["-0123456789".indexOf(c)]);
-  return `${m.replace("-", MINUS)}·10${sup}`;
-}
-
-/** Integer with thin-space thousands separators (1 234 567). */
-export function int(v) {
-  return Math.round(v)
-    .toString()
-    .replace(/\B(?=(\d{3})+(?!\d))/g, "\u2009");
 }

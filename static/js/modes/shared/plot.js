@@ -9,7 +9,8 @@
 // data-count (finite points of the series in the visible window, as handed to uPlot), data-last (the
 // newest value), data-min / data-max (over the visible window); LogPlot items also data-markers.
 
-import { el, int } from "./dom.js";
+import { el } from "./dom.js";
+import { int } from "../../format.js";
 
 const SCRIPT = "/static/vendor/uplot/uPlot.iife.min.js";
 const STYLE = "/static/vendor/uplot/uPlot.min.css";

@@ -7,7 +7,8 @@
 // (flat | small | large | none).
 
 import { t } from "../../i18n.js";
-import { el, sci, sig } from "../shared/dom.js";
+import { el } from "../shared/dom.js";
+import { sci, sig } from "../../format.js";
 
 const FLAT = 1e-6; // relative drift below this: "stays flat"
 const SMALL = 1e-3;
@@ -68,7 +69,7 @@ export class EnergyBalance {
       return;
     }
     const rel = r.maxDev === 0 ? 0 : r.maxDev / Math.max(r.scale, 1e-12);
-    this.value.textContent = sci(rel, 2);
+    this.value.textContent = sci(rel, 1);
     this.value.dataset.value = String(rel);
     const verdict = rel < FLAT ? "flat" : rel < SMALL ? "small" : "large";
     this.line.dataset.verdict = verdict;
