@@ -107,6 +107,19 @@ def test_sim_pendulum_zero_torque_conserves_energy(page, shot):
     assert page.locator('[data-sim-setting="source"]').input_value() == "zero"
     assert not page.locator('[data-sim-setting="friction_on"]').is_checked(), "fr=0 of the link"
     assert page.locator('[data-sim="status"]').get_attribute("data-status") == "ready"
+    # the page offers dt ≥ 0.5 ms and speed ≤ 2×, all within the limits the server sent with the session
+    limits = page.evaluate("window.robodynLab.session.limits")
+    dts = [
+        float(x)
+        for x in page.eval_on_selector_all('[data-sim-setting="dt"] option', "os => os.map(o => o.value)")
+    ]
+    speeds = [
+        float(x)
+        for x in page.eval_on_selector_all('[data-sim-setting="speed"] option', "os => os.map(o => o.value)")
+    ]
+    assert min(dts) == 0.0005 and max(speeds) == 2
+    assert all(limits["dt_min"] <= v <= limits["dt_max"] for v in dts), (dts, limits)
+    assert all(limits["speed_min"] <= v <= limits["speed_max"] for v in speeds), (speeds, limits)
     page.select_option('[data-sim-setting="speed"]', "2")  # simulated time runs at 2× wall time
     page.click('[data-sim-action="play"]')
     wait_sim_time(page, 1.6)

@@ -11,7 +11,7 @@ import { t } from "../../i18n.js";
 import { parseNumber } from "../../format.js";
 import { tex } from "../../math.js";
 import { el, tr } from "../shared/dom.js";
-import { SOURCES, SOURCE_TEX, SPEEDS, DTS, METHODS, isControl, langTex } from "./settings.js";
+import { SOURCES, SOURCE_TEX, METHODS, isControl, langTex, offered } from "./settings.js";
 
 const button = (action, icon, key, onclick, extra = {}) =>
   el("button", { type: "button", class: "btn", dataset: { simAction: action }, onclick, ...extra },
@@ -22,6 +22,7 @@ const field = (key, control) => el("label", { class: "sim-field" }, tr("span", k
 /** Play, pause, reset, the clock and the run's settings. Sets m.btnPlay, m.tEl, m.speedSel, … */
 export function buildTransport(m) {
   const s = m.settings;
+  const { dts, speeds } = offered(m.api.session?.limits);
   m.btnPlay = button("play", "▶", "sim.play", () => m.play(), { class: "btn primary" });
   m.btnPause = button("pause", "❚❚", "sim.pause", () => m.pause());
   m.btnReset = button("reset", "⟲", "sim.reset", () => m.reset(), { title: t("sim.reset_title") });
@@ -29,9 +30,9 @@ export function buildTransport(m) {
   m.tEl = el("span", { class: "sim-time", dataset: { sim: "t", value: "0" }, text: "t = 0.000 s" });
   m.statusEl = el("span", { class: "sim-status", dataset: { sim: "status", status: "ready" }, role: "status" });
   m.speedSel = el("select", { dataset: { simSetting: "speed" }, onchange: () => m.change({ speed: Number(m.speedSel.value) }) },
-    ...SPEEDS.map((v) => el("option", { value: String(v), text: `${v}×`, selected: v === s.speed })));
+    ...speeds.map((v) => el("option", { value: String(v), text: `${v}×`, selected: v === s.speed })));
   m.dtSel = el("select", { dataset: { simSetting: "dt" }, onchange: () => m.change({ dt: Number(m.dtSel.value) }) },
-    ...DTS.map((v) => el("option", { value: String(v), text: `${v * 1000} ms`, selected: v === s.dt })));
+    ...dts.map((v) => el("option", { value: String(v), text: `${v * 1000} ms`, selected: v === s.dt })));
   m.methodSeg = el("div", { class: "seg small", role: "group", dataset: { simSetting: "method" } },
     ...METHODS.map((k) => el("button", {
       type: "button", dataset: { method: k, i18n: `sim.method.${k}` }, "aria-pressed": String(k === s.method), text: t(`sim.method.${k}`),

@@ -1,7 +1,7 @@
 // The simulation's choices as the page offers them, in one place: torque sources, integrators, time
-// steps and speeds. The server's limits are authoritative (app/dynamics/limits.py, also sent as
-// `limits` with a new session): these lists only say what the controls offer, and they span exactly
-// that range (dt 0.5 … 5 ms, speed 0.1 … 2×; tests/test_limits.py checks it).
+// steps and speeds. dt ≥ 0.5 ms and speed ≤ 2× hold on the page because DTS and SPEEDS offer nothing
+// else. The server's limits are authoritative (app/dynamics/limits.py, sent as `limits` with a new
+// session): offered() drops any choice outside them, so the two cannot disagree silently.
 
 import { getLang } from "../../i18n.js";
 
@@ -25,6 +25,15 @@ export const SPEEDS = [0.1, 0.25, 0.5, 1, 2];
 export const DTS = [0.0005, 0.001, 0.002, 0.005];
 export const DEFAULTS = { dt: 0.001, speed: 1, method: "rk4", kind: "zero" };
 export const METHODS = ["rk4", "semi-implicit-euler"];
+
+/** The time steps and speeds within the session's limits ({dt_min, dt_max, speed_min, speed_max}). */
+export function offered(limits) {
+  const within = (v, lo, hi) => !(v < (lo ?? -Infinity) || v > (hi ?? Infinity));
+  return {
+    dts: DTS.filter((v) => within(v, limits?.dt_min, limits?.dt_max)),
+    speeds: SPEEDS.filter((v) => within(v, limits?.speed_min, limits?.speed_max)),
+  };
+}
 
 /** A control law is a source with a target pose and gains. */
 export const isControl = (kind) => kind === "pd" || kind === "computed-torque";
