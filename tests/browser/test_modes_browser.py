@@ -277,6 +277,52 @@ def test_sim_new_source_mid_run_keeps_clock_and_energies(page, shot):
     assert not page.js_errors
 
 
+def test_sim_constant_torques_from_gravity_hold_and_bad_gains_are_shown(page):
+    """τ_const = g(θ) now (the button) holds the pose; a gain that is not a number is named in the
+    panel, is not sent, and Play waits for a valid value."""
+    sent = sim_actions(page)
+    q0 = [0.4, 0.6, -0.3]
+    open_lab(page, "/lab/planar-3r?mode=sim&q=0.4,0.6,-0.3&qd=0,0,0")
+    sim_ready(page)
+    page.select_option('[data-sim-setting="source"]', "constant")
+    page.locator(".sim-const").wait_for(state="visible")
+    page.click('[data-sim-action="from-g"]')
+    fields = [float(page.locator(f'[data-sim-tau-field="{i}"]').input_value()) for i in range(3)]
+    assert any(abs(v) > 1 for v in fields), fields
+    page.select_option('[data-sim-setting="speed"]', "2")
+    page.click('[data-sim-action="play"]')
+    wait_sim_time(page, 1.0)
+    for got, want in zip(q_sliders(page, 3), q0, strict=True):
+        assert abs(got - want) < 1e-7, "g(θ) at the start pose holds it"
+    constant = [m for m in sent if m.get("source", {}).get("kind") == "constant"]
+    assert constant, "the torques went to the server as an update"
+    tau_sent = constant[-1]["source"]["params"]["tau"][0]
+    assert tau_sent == pytest.approx(series_attr(page, "tau", "gravity", "data-last"), abs=1e-9)
+    assert series_attr(page, "tau", "applied", "data-last") == pytest.approx(tau_sent, abs=1e-12)
+
+    page.click('[data-sim-action="pause"]')
+    sim_ready(page)
+    page.select_option('[data-sim-setting="source"]', "pd")
+    n_sent = len(sent)
+    page.fill('[data-sim-setting="kp"]', "fast")
+    alert = page.locator('[data-sim="invalid"]')
+    alert.wait_for(state="visible")
+    assert "K_p" in alert.inner_text() and "fast" in alert.inner_text()
+    page.click('[data-sim-action="play"]')
+    page.wait_for_timeout(400)
+    assert page.locator('[data-sim="status"]').get_attribute("data-status") == "paused"
+    assert not [m for m in sent[n_sent:] if m["action"] == "start"], "no start with a bad gain"
+    page.fill('[data-sim-setting="kp"]', "20")
+    assert alert.is_hidden()
+    page.click('[data-sim-action="play"]')
+    page.wait_for_function(
+        "() => document.querySelector('[data-sim=\"status\"]').dataset.status === 'playing'", timeout=5_000
+    )
+    pd = [m for m in sent[n_sent:] if m.get("source", {}).get("kind") == "pd"]
+    assert pd and pd[-1]["source"]["params"]["kp"] == 20
+    assert not page.js_errors
+
+
 # ---- Lagrange -------------------------------------------------------------------------------------
 MATH_KEYS = ("e_kin", "e_pot", "M", "n", "g", "tau")
 

@@ -10,7 +10,7 @@
 // protocol), sim/controls.js, sim/plots.js, sim/energy.js (the energy balance).
 //
 // Test hooks: see sim/controls.js, sim/run.js, sim/plots.js and sim/energy.js; on the panel also
-// data-sim-status (ready | playing | paused | error).
+// data-sim-status (ready | playing | paused | error); [data-sim="invalid"] names fields that are not numbers.
 
 import { t, apply as applyI18n } from "../i18n.js";
 import { loadNotation } from "../notation.js";
@@ -144,7 +144,7 @@ class SimMode {
     const source = buildSource(this);
     const constant = buildConstant(this);
     this.errorEl = el("div", { class: "error-line sim-error", role: "alert", dataset: { sim: "error" }, hidden: true });
-    this.invalidEl = el("div", { class: "error-line", role: "alert", hidden: true });
+    this.invalidEl = el("div", { class: "error-line", role: "alert", dataset: { sim: "invalid" }, hidden: true });
     const card = (cls, headChildren, body, foot) =>
       el("div", { class: `card sim-card ${cls}` }, el("div", { class: "card-head" }, ...headChildren), body, foot || null);
     this.jointSeg = el("div", { class: "seg small", role: "group", dataset: { simSetting: "tau-joint" } },
@@ -254,9 +254,12 @@ class SimMode {
     g.forEach((v, i) => this.constSetters[i](v));
   }
 
-  /** New settings for the run that is on: an `update` (after an error: a new run from the start state). */
+  /**
+   * New settings for the run that is on: an `update` (after an error: a new run from the start
+   * state). A field that is not a number never reaches the settings, so the source sent always
+   * holds the last valid gains and torques; only Play waits until every field is valid.
+   */
   update(fields) {
-    if (this.invalid.size) return;
     if (!this.run.configured) {
       this.newRun(this.q0, this.qd0);
       return;
