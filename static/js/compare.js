@@ -13,6 +13,7 @@ import { initI18n, t, bindLangButtons, apply as applyI18n } from "./i18n.js";
 import { registerStrings } from "./modes/shared/strings.js";
 import { api } from "./api.js";
 import { tex } from "./math.js";
+import { loadNotation } from "./notation.js";
 import { el } from "./modes/shared/dom.js";
 import { int, sig } from "./format.js";
 import { LogPlot } from "./modes/shared/plot.js";
@@ -26,12 +27,12 @@ const STRINGS = {
     "cmp.ne.title": "Newton–Euler (synthetic method)",
     "cmp.ne.1": "A recursion: velocities and accelerations outwards from the base (outer iteration), forces and moments back inwards to the base (inner iteration).",
     "cmp.ne.2": "Computes all forces and moments f_i, n_i between the links — the loads on every arm element — not only τ.",
-    "cmp.ne.3": "Effort O(n): 126n − 99 multiplications and 106n − 92 additions.",
+    "cmp.ne.3": "Effort O(n), linear in the number of joints: for n = 6 the lecture counts {mul} multiplications and {add} additions.",
     "cmp.ne.use": "Use it for real-time control and simulation, for any number of joints, and whenever the loads of the links matter.",
     "cmp.la.title": "Lagrange (analytic method)",
     "cmp.la.1": "From the energies alone: l = e_kin − e_pot, then τ = d/dt ∂l/∂θ̇ − ∂l/∂θ; easy to set up.",
     "cmp.la.2": "A closed model τ = M(θ)θ̈ + n(θ, θ̇) + g(θ) that can be analysed by hand: which terms couple the joints, how M depends on θ.",
-    "cmp.la.3": "Only the joint torques; effort O(n⁴): 32n⁴ + 86n³ + 171n² + 53n − 128 multiplications.",
+    "cmp.la.3": "Only the joint torques; effort O(n⁴): for n = 6 the lecture counts {mul} multiplications and {add} additions.",
     "cmp.la.use": "Use it for small arms, for analysis and for designing controllers on paper — in this app symbolically up to three joints.",
     "cmp.loading": "The server counts every multiplication and addition of both methods on real runs (the first time takes a few seconds) …",
     "cmp.load_error": "Could not load the counts: {detail}",
@@ -51,8 +52,8 @@ const STRINGS = {
     "cmp.plot.y_add": "additions",
     "cmp.series.ne": "Newton–Euler (this app, counted)",
     "cmp.series.la": "Lagrange 4×4 (this app, counted)",
-    "cmp.series.ne_lecture": "Newton–Euler (lecture: 126n − 99)",
-    "cmp.series.la_lecture": "Lagrange (lecture: 32n⁴ + …)",
+    "cmp.series.ne_lecture": "Newton–Euler (lecture, O(n))",
+    "cmp.series.la_lecture": "Lagrange (lecture, O(n⁴))",
     "cmp.table.title": "Counted on real runs, next to the lecture's formulas",
     "cmp.col.n": "n",
     "cmp.col.ne": "Newton–Euler (this app)",
@@ -80,12 +81,12 @@ const STRINGS = {
     "cmp.ne.title": "Newton–Euler (synthetische Methode)",
     "cmp.ne.1": "Eine Rekursion: Geschwindigkeiten und Beschleunigungen von der Basis nach außen (äußere Iteration), Kräfte und Momente zurück zur Basis (innere Iteration).",
     "cmp.ne.2": "Berechnet alle Kräfte und Momente f_i, n_i zwischen den Armteilen – die Belastungen der Armelemente – nicht nur τ.",
-    "cmp.ne.3": "Aufwand O(n): 126n − 99 Multiplikationen und 106n − 92 Additionen.",
+    "cmp.ne.3": "Aufwand O(n), linear in der Zahl der Gelenke: Für n = 6 zählt die Vorlesung {mul} Multiplikationen und {add} Additionen.",
     "cmp.ne.use": "Für Regelung in Echtzeit und Simulation, für beliebig viele Gelenke und immer dann, wenn die Belastungen der Armteile gefragt sind.",
     "cmp.la.title": "Lagrange (analytische Methode)",
     "cmp.la.1": "Allein aus den Energien: l = e_kin − e_pot, dann τ = d/dt ∂l/∂θ̇ − ∂l/∂θ; einfaches Aufstellen der Gleichungen.",
     "cmp.la.2": "Ein geschlossenes Modell τ = M(θ)θ̈ + n(θ, θ̇) + g(θ), analytisch auswertbar: welche Terme die Gelenke koppeln, wie M von θ abhängt.",
-    "cmp.la.3": "Nur die Antriebsmomente; Aufwand O(n⁴): 32n⁴ + 86n³ + 171n² + 53n − 128 Multiplikationen.",
+    "cmp.la.3": "Nur die Antriebsmomente; Aufwand O(n⁴): Für n = 6 zählt die Vorlesung {mul} Multiplikationen und {add} Additionen.",
     "cmp.la.use": "Für kleine Arme, für die Analyse und den Reglerentwurf auf Papier – in dieser App symbolisch bis zu drei Gelenken.",
     "cmp.loading": "Der Server zählt jede Multiplikation und Addition beider Verfahren an echten Durchläufen (beim ersten Mal dauert das einige Sekunden) …",
     "cmp.load_error": "Die Zählung konnte nicht geladen werden: {detail}",
@@ -105,8 +106,8 @@ const STRINGS = {
     "cmp.plot.y_add": "Additionen",
     "cmp.series.ne": "Newton–Euler (diese App, gezählt)",
     "cmp.series.la": "Lagrange 4×4 (diese App, gezählt)",
-    "cmp.series.ne_lecture": "Newton–Euler (Vorlesung: 126n − 99)",
-    "cmp.series.la_lecture": "Lagrange (Vorlesung: 32n⁴ + …)",
+    "cmp.series.ne_lecture": "Newton–Euler (Vorlesung, O(n))",
+    "cmp.series.la_lecture": "Lagrange (Vorlesung, O(n⁴))",
     "cmp.table.title": "An echten Durchläufen gezählt, neben den Formeln der Vorlesung",
     "cmp.col.n": "n",
     "cmp.col.ne": "Newton–Euler (diese App)",
@@ -133,17 +134,25 @@ const COLOURS = { ne: "#0f5e63", la: "#c05600" };
 let rows = null;
 let op = "mul";
 let plot = null;
+let notation = null;
 
 const ratio = (a, b) => (b > 0 ? a / b : NaN);
 const times = (r) => (r >= 10 ? Math.round(r).toString() : r.toFixed(1));
 const us = (s) => (Number.isFinite(s) ? sig(s * 1e6, 3) : "–");
 
+/** The equation of motion (8.1) from the notation table's parts, and the two methods' cards. */
 function renderStatic() {
-  tex($("#cmp-equation"), "\\tau = M(\\theta)\\,\\ddot{\\theta} + n(\\theta, \\dot{\\theta}) + g(\\theta) + R\\,\\dot{\\theta}", { display: true });
+  const N = notation;
+  tex($("#cmp-equation"), `${N.partTex("total")} = ${["inertial", "coriolis", "gravity", "friction"].map((p) => N.partTex(p)).join(" + ")}`, { display: true });
+  const lecture = rows?.find((r) => r.n === 6)?.lecture;
+  const counts = (key) => {
+    const c = lecture?.[key === "ne" ? "newton_euler" : "lagrange"];
+    return c ? { mul: int(c.mul), add: int(c.add) } : { mul: "…", add: "…" };
+  };
   const card = (key, cls) =>
     el("article", { class: `card cmp-method ${cls}` },
       el("h2", { text: t(`cmp.${key}.title`) }),
-      el("ul", {}, ...[1, 2, 3].map((i) => el("li", { text: t(`cmp.${key}.${i}`) }))),
+      el("ul", {}, ...[1, 2, 3].map((i) => el("li", { text: t(`cmp.${key}.${i}`, i === 3 ? counts(key) : undefined) }))),
       el("p", { class: "cmp-use", text: t(`cmp.${key}.use`) }));
   $("#cmp-methods").replaceChildren(card("ne", "ne"), card("la", "la"));
 }
@@ -244,7 +253,7 @@ function backLink() {
 
 async function main() {
   await registerStrings(STRINGS); // first: initI18n() applies the page's data-i18n keys at once
-  await initI18n();
+  [notation] = await Promise.all([loadNotation(), initI18n()]);
   applyI18n();
   bindLangButtons();
   backLink();

@@ -500,6 +500,12 @@ def test_compare_page_table_plot_and_ratio(page, api, shot):
         "O(n)" in page.locator("#cmp-methods").inner_text()
         and "O(n⁴)" in page.locator("#cmp-methods").inner_text()
     )
+    methods = page.locator("#cmp-methods").inner_text()
+    # the lecture's counts at n = 6 as the API sends them (no formulas typed into the page)
+    assert f"{r6['lecture']['newton_euler']['mul']} multiplications" in methods
+    assert f"{r6['lecture']['lagrange']['mul']:,}".replace(",", "\u2009") in methods
+    assert "126n" not in page.locator("#cmp-plot").inner_text(), "the legend names no formula"
+    assert page.locator("#cmp-equation .katex").count() == 1
     assert page.locator("#back-to-lab").get_attribute("href") == "/lab/lecture-2link?mode=lagrange"
     shot(page, "compare", full_page=True)
     page.click('#cmp-op-switch [data-op="add"]')
