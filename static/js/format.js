@@ -86,9 +86,9 @@ export function sig(v, digits = 4) {
   return String(Number(v.toPrecision(digits))).replace("-", MINUS);
 }
 
-/** An integer with thin-space thousands separators (1 234 567). */
+/** An integer with narrow no-break spaces between thousands (1 234 567: never split at a line end). */
 export function int(v) {
   return String(Math.round(v))
-    .replace(/\B(?=(\d{3})+(?!\d))/g, "\u2009")
+    .replace(/\B(?=(\d{3})+(?!\d))/g, "\u202f")
     .replace("-", MINUS);
 }

@@ -444,7 +444,7 @@ def test_lagrange_refuses_large_robots_with_a_reason(page, api, shot):
     lec = counts[6]["lecture"]
     assert box.get_attribute("data-lecture-mul") == f"{lec['newton_euler']['mul']},{lec['lagrange']['mul']}"
     text = box.inner_text()
-    assert f"{lec['lagrange']['mul']:,}".replace(",", "\u2009") in text
+    assert f"{lec['lagrange']['mul']:,}".replace(",", "\u202f") in text
     assert page.locator('[data-lg-action="evaluate"]').is_hidden()
     assert page.locator("[data-lg-math]").count() == 0
     shot(page, "panda")
@@ -503,7 +503,7 @@ def test_compare_page_table_plot_and_ratio(page, api, shot):
     methods = page.locator("#cmp-methods").inner_text()
     # the lecture's counts at n = 6 as the API sends them (no formulas typed into the page)
     assert f"{r6['lecture']['newton_euler']['mul']} multiplications" in methods
-    assert f"{r6['lecture']['lagrange']['mul']:,}".replace(",", "\u2009") in methods
+    assert f"{r6['lecture']['lagrange']['mul']:,}".replace(",", "\u202f") in methods
     assert "126n" not in page.locator("#cmp-plot").inner_text(), "the legend names no formula"
     assert page.locator("#cmp-equation .katex").count() == 1
     assert page.locator("#back-to-lab").get_attribute("href") == "/lab/lecture-2link?mode=lagrange"
