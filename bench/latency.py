@@ -33,8 +33,14 @@ import websockets
 from playwright.async_api import async_playwright
 
 ROOT = Path(__file__).resolve().parents[1]
-CHROMIUM_ARGS = ["--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 ALL_OVERLAYS = "parts=total,inertial,coriolis,gravity,friction,tool"
 SWITCHES_ON = """() => { for (const id of ["frames-on", "vectors-on"]) {
   const el = document.getElementById(id); el.checked = true;
@@ -71,8 +77,12 @@ def free_port() -> int:
 
 
 def start_server(port: int) -> subprocess.Popen:
-    proc = subprocess.Popen([sys.executable, "-m", "app", "serve", "--port", str(port)], cwd=ROOT,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "app", "serve", "--port", str(port)],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     for _ in range(300):
         try:
             urllib.request.urlopen(f"http://127.0.0.1:{port}/api/robots", timeout=1)
@@ -91,8 +101,9 @@ def pct(values: list[float], p: float) -> float:
 async def headless_viewer(port: int, sid: str, stop: asyncio.Event) -> None:
     """A viser client without a screen: connects to the session's viewer socket and drains it."""
     url = f"ws://127.0.0.1:{port}/viser/s/{sid}"
-    async with websockets.connect(url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None,
-                                  compression=None) as ws:
+    async with websockets.connect(
+        url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, compression=None
+    ) as ws:
         while not stop.is_set():
             try:
                 await asyncio.wait_for(ws.recv(), 0.2)
@@ -102,8 +113,9 @@ async def headless_viewer(port: int, sid: str, stop: asyncio.Event) -> None:
 
 async def one_client(base: str, moves: int) -> list[float]:
     async with async_playwright() as p:
-        browser = await p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                          args=CHROMIUM_ARGS)
+        browser = await p.chromium.launch(
+            executable_path="/usr/bin/chromium", headless=True, args=CHROMIUM_ARGS
+        )
         page = await browser.new_page(viewport={"width": 1600, "height": 900})
         await page.goto(f"{base}/lab/panda?{ALL_OVERLAYS}&lang=en")
         await page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
@@ -135,10 +147,22 @@ async def python_student(port: int, sid: str, stop: asyncio.Event, joint: int, o
             k += 1
             q[joint] = 0.5 * math.sin(0.05 * k)
             t0 = time.perf_counter()
-            await ws.send(json.dumps({"type": "state", "seq": k, "q": q, "qd": [0.3] * 7, "qdd": [0.5] * 7,
-                                      "overlays": {"parts": ["total", "inertial", "coriolis", "gravity",
-                                                             "friction", "tool"],
-                                                   "frames": True, "vectors": True}}))
+            await ws.send(
+                json.dumps(
+                    {
+                        "type": "state",
+                        "seq": k,
+                        "q": q,
+                        "qd": [0.3] * 7,
+                        "qdd": [0.5] * 7,
+                        "overlays": {
+                            "parts": ["total", "inertial", "coriolis", "gravity", "friction", "tool"],
+                            "frames": True,
+                            "vectors": True,
+                        },
+                    }
+                )
+            )
             while True:
                 reply = json.loads(await ws.recv())
                 if reply.get("seq") == k:
@@ -148,9 +172,12 @@ async def python_student(port: int, sid: str, stop: asyncio.Event, joint: int, o
 
 
 def new_session(port: int) -> str:
-    req = urllib.request.Request(f"http://127.0.0.1:{port}/api/sessions", method="POST",
-                                 data=json.dumps({"robot": "panda"}).encode(),
-                                 headers={"content-type": "application/json"})
+    req = urllib.request.Request(
+        f"http://127.0.0.1:{port}/api/sessions",
+        method="POST",
+        data=json.dumps({"robot": "panda"}).encode(),
+        headers={"content-type": "application/json"},
+    )
     return json.loads(urllib.request.urlopen(req).read())["session"]
 
 
@@ -165,11 +192,14 @@ async def many_clients(base: str, port: int, clients: int, moves: int) -> tuple[
         tasks.append(asyncio.create_task(headless_viewer(port, sid, stop)))
         tasks.append(asyncio.create_task(python_student(port, sid, stop, k % 7, others)))
     async with async_playwright() as p:
-        browser = await p.chromium.launch(executable_path="/usr/bin/chromium", headless=True,
-                                          args=CHROMIUM_ARGS)
+        browser = await p.chromium.launch(
+            executable_path="/usr/bin/chromium", headless=True, args=CHROMIUM_ARGS
+        )
         ctx = await browser.new_context(viewport={"width": 1600, "height": 900})
-        await ctx.route("**/viser/**", lambda route: route.fulfill(status=200, content_type="text/html",
-                                                                 body="<html></html>"))
+        await ctx.route(
+            "**/viser/**",
+            lambda route: route.fulfill(status=200, content_type="text/html", body="<html></html>"),
+        )
         page = await ctx.new_page()
         await page.goto(f"{base}/lab/panda?{ALL_OVERLAYS}&lang=en")
         await page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
@@ -196,18 +226,26 @@ def main() -> None:
     base = f"http://127.0.0.1:{port}"
     try:
         lat1 = asyncio.run(one_client(base, args.moves))
-        print(f"one client, panda, all overlays, real 3D viewer: {len(lat1)} moves  "
-              f"p50 {statistics.median(lat1):.1f} ms  p95 {pct(lat1, 95):.1f} ms  (target p95 ≤ 16 ms)")
+        print(
+            f"one client, panda, all overlays, real 3D viewer: {len(lat1)} moves  "
+            f"p50 {statistics.median(lat1):.1f} ms  p95 {pct(lat1, 95):.1f} ms  (target p95 ≤ 16 ms)"
+        )
         lat1b, _ = asyncio.run(many_clients(base, port, 1, args.moves))
-        print(f"one client, panda, all overlays, headless viser client instead of software WebGL: "
-              f"{len(lat1b)} moves  p50 {statistics.median(lat1b):.1f} ms  p95 {pct(lat1b, 95):.1f} ms")
+        print(
+            f"one client, panda, all overlays, headless viser client instead of software WebGL: "
+            f"{len(lat1b)} moves  p50 {statistics.median(lat1b):.1f} ms  p95 {pct(lat1b, 95):.1f} ms"
+        )
         latn, others = asyncio.run(many_clients(base, port, args.clients, args.moves))
-        print(f"{args.clients} clients at once (1 measured chromium page + {args.clients - 1} students "
-              f"dragging at 60 Hz; every session with a headless viser client), panda, all overlays: "
-              f"{len(latn)} moves  p50 {statistics.median(latn):.1f} ms  p95 {pct(latn, 95):.1f} ms  "
-              f"(target p95 ≤ 50 ms)")
-        print(f"    the other students' round trips: {len(others)} moves  "
-              f"p50 {statistics.median(others):.1f} ms  p95 {pct(others, 95):.1f} ms")
+        print(
+            f"{args.clients} clients at once (1 measured chromium page + {args.clients - 1} students "
+            f"dragging at 60 Hz; every session with a headless viser client), panda, all overlays: "
+            f"{len(latn)} moves  p50 {statistics.median(latn):.1f} ms  p95 {pct(latn, 95):.1f} ms  "
+            f"(target p95 ≤ 50 ms)"
+        )
+        print(
+            f"    the other students' round trips: {len(others)} moves  "
+            f"p50 {statistics.median(others):.1f} ms  p95 {pct(others, 95):.1f} ms"
+        )
     finally:
         proc.terminate()
         proc.wait(10)

@@ -134,8 +134,7 @@ class Robot:
             "dof": self.dof,
             "source": self.source,
             "joints": [
-                {"name": j.name, "type": j.type, "lower": j.lower, "upper": j.upper}
-                for j in self.joints
+                {"name": j.name, "type": j.type, "lower": j.lower, "upper": j.upper} for j in self.joints
             ],
         }
 

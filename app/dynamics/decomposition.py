@@ -38,8 +38,12 @@ class Decomposition:
 
     def as_dict(self) -> dict[str, np.ndarray]:
         return {
-            "tau": self.tau, "inertial": self.inertial, "coriolis": self.coriolis,
-            "gravity": self.gravity, "friction": self.friction, "tool": self.tool,
+            "tau": self.tau,
+            "inertial": self.inertial,
+            "coriolis": self.coriolis,
+            "gravity": self.gravity,
+            "friction": self.friction,
+            "tool": self.tool,
             "mass_matrix": self.mass_matrix,
         }
 
@@ -157,8 +161,7 @@ def decompose_teaching(
     return Decomposition(tau, inertial, coriolis, g, fric, tool, M)
 
 
-def coriolis_matrix(robot: Robot, q: np.ndarray, qd: np.ndarray,
-                    ws: Workspace | None = None) -> np.ndarray:
+def coriolis_matrix(robot: Robot, q: np.ndarray, qd: np.ndarray, ws: Workspace | None = None) -> np.ndarray:
     """C(q, q̇) with n(q, q̇) = C(q, q̇)·q̇ and Ṁ − 2C skew-symmetric (Christoffel symbols; pinocchio)."""
     ws = ws or workspace(robot)
     return pin.computeCoriolisMatrix(ws.model, ws.data, q, qd).copy()

@@ -29,8 +29,25 @@ from .pin_model import build_pin_model
 from .validate import MAX_DOF, check_inertia, check_mass
 
 _LINK_KEYS = {
-    "name", "joint", "a", "alpha", "alpha_deg", "d", "theta", "theta_deg", "lower", "upper",
-    "velocity", "effort", "mass", "massless", "com", "inertia", "friction", "motor", "shape",
+    "name",
+    "joint",
+    "a",
+    "alpha",
+    "alpha_deg",
+    "d",
+    "theta",
+    "theta_deg",
+    "lower",
+    "upper",
+    "velocity",
+    "effort",
+    "mass",
+    "massless",
+    "com",
+    "inertia",
+    "friction",
+    "motor",
+    "shape",
 }
 
 
@@ -135,8 +152,9 @@ def robot_from_dh(table: Mapping, *, robot_id: str | None = None, motor: bool = 
         )
         links.append(Link(name=name, mass=mass, u_c=u_c, I_c=I_c, massless=massless))
         F.append(dh_fixed_transform(jtype, a, alpha, d, theta))
-        dh_rows.append({"joint": jtype, "a": a, "alpha": alpha, "d": d, "theta": theta,
-                        "shape": row.get("shape")})
+        dh_rows.append(
+            {"joint": jtype, "a": a, "alpha": alpha, "d": d, "theta": theta, "shape": row.get("shape")}
+        )
     n = len(joints)
     lo = np.array([j.lower for j in joints])
     hi = np.array([j.upper for j in joints])

@@ -74,6 +74,4 @@ def add_lecture_frames(model: pin.Model, robot: Robot) -> None:
     for i, link in enumerate(robot.links, start=1):
         Fi = pin.SE3(robot.F[i - 1])
         model.addFrame(pin.Frame(f"frame_{i}", i, Fi, pin.FrameType.OP_FRAME))
-        model.addFrame(
-            pin.Frame(f"com_{i}", i, Fi * pin.SE3(np.eye(3), link.u_c), pin.FrameType.OP_FRAME)
-        )
+        model.addFrame(pin.Frame(f"com_{i}", i, Fi * pin.SE3(np.eye(3), link.u_c), pin.FrameType.OP_FRAME))
