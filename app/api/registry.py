@@ -75,12 +75,37 @@ class RobotRegistry:
         return robot
 
 
-def robot_detail(robot: Robot) -> dict:
-    """``GET /api/robots/{id}``: the summary plus named poses, default gravity and friction."""
+#: labels of the poses the loaders add themselves (dh.py, urdf.py), for robots whose file names none
+_GENERIC_POSES = {"zero": {"de": "Null", "en": "zero"}, "middle": {"de": "Mitte", "en": "middle"}}
+
+
+def robot_summary(robot: Robot) -> dict:
+    """``GET /api/robots``: id, name, dof, joints, and ``names`` ({de, en}; both ``name`` if the robot's
+    file gives none)."""
     out = robot.summary()
+    names = robot.meta.get("names") or {}
+    out["names"] = {lang: names.get(lang, robot.name) for lang in ("de", "en")}
+    return out
+
+
+def pose_names(robot: Robot) -> dict[str, dict[str, str]]:
+    """Each pose's label {de, en}: the robot file's ``[pose_names]``, else a generic label or the key."""
+    given = robot.meta.get("pose_names") or {}
+    out = {}
+    for key in robot.poses:
+        label = given.get(key) or _GENERIC_POSES.get(key) or {}
+        out[key] = {lang: label.get(lang, label.get("en", key)) for lang in ("de", "en")}
+    return out
+
+
+def robot_detail(robot: Robot) -> dict:
+    """``GET /api/robots/{id}``: the summary plus named poses (``pose_names``: their labels {de, en}),
+    default gravity and friction."""
+    out = robot_summary(robot)
     out.update(
         {
             "poses": {k: np.asarray(v).tolist() for k, v in robot.poses.items()},
+            "pose_names": pose_names(robot),
             "gravity": robot.gravity.tolist(),
             "friction": robot.friction.tolist(),
             "description": robot.description,

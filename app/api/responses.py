@@ -59,6 +59,7 @@ class RobotSummary(Out):
     dof: int
     source: Literal["dh", "urdf"]
     joints: list[JointInfo]
+    names: dict[str, str] | None = Field(None, description="the robot's name per language (de, en)")
 
 
 class ChainInfo(Out):
@@ -72,6 +73,7 @@ class ChainInfo(Out):
 class RobotDetail(RobotSummary):
     joints: list[JointDetail]
     poses: dict[str, list[float]]
+    pose_names: dict[str, dict[str, str]] | None = Field(None, description="each pose's label per language")
     gravity: list[float] = Field(description="gravitational acceleration in frame {0}, m/s²")
     friction: list[float] = Field(description="diagonal of R")
     description: dict[str, str] | str | None = None

@@ -8,7 +8,7 @@ from fastapi import APIRouter, Depends, Path, Query, Request
 from fastapi.responses import PlainTextResponse
 
 from . import service
-from .registry import RobotRegistry, robot_detail
+from .registry import RobotRegistry, robot_detail, robot_summary
 from .responses import (
     DynamicsResponse,
     ForwardResponse,
@@ -51,7 +51,7 @@ def _state(robot, body: StateRequest) -> State:
     summary="List the built-in robots",
 )
 def list_robots(registry: Registry):
-    return [registry.get(rid).summary() for rid in registry.builtin_ids]
+    return [robot_summary(registry.get(rid)) for rid in registry.builtin_ids]
 
 
 @router.get(

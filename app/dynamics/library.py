@@ -4,6 +4,9 @@ A ``robot.toml`` is either a DH table (see :mod:`.dh`) or, with ``source = "urdf
 URDF: ``urdf = "package://example-robot-data/robots/..."`` (resolved in the example-robot-data
 package) or a path relative to the robot's folder, plus ``lock_joints``, ``tip`` (the chain's tip link
 of a tree, see :mod:`.urdf_tree`) and ``[poses]``.
+
+Names for the lab's languages are metadata: ``[names]`` (``de``, ``en``: the robot) and
+``[pose_names]`` (``pose = { de = "…", en = "…" }``); ``name`` stays the English one.
 """
 
 from __future__ import annotations
@@ -59,7 +62,25 @@ def load_robot_file(toml_path: Path, *, motor: bool = False) -> Robot:
     else:
         robot = robot_from_dh(data, robot_id=rid, motor=motor)
     robot.meta.update({k: data[k] for k in ("references", "licence", "order") if k in data})
+    robot.meta.update(_names(data, robot))
     return robot
+
+
+def _names(data: dict, robot: Robot) -> dict:
+    """``names`` ({lang: text}) and ``pose_names`` ({pose: {lang: text}}) from a robot.toml, checked."""
+    out: dict = {}
+    names = data.get("names")
+    if names is not None:
+        if not isinstance(names, dict) or not all(isinstance(v, str) for v in names.values()):
+            raise ModelError(f"robot '{robot.id}': [names] must map a language (de, en) to a text")
+        out["names"] = dict(names)
+    pose_names = data.get("pose_names")
+    if pose_names is not None:
+        unknown = sorted(set(pose_names) - set(robot.poses))
+        if unknown:
+            raise ModelError(f"robot '{robot.id}': [pose_names] names poses that do not exist: {unknown}")
+        out["pose_names"] = {k: dict(v) for k, v in pose_names.items()}
+    return out
 
 
 @lru_cache(maxsize=64)

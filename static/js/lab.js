@@ -276,10 +276,11 @@ function endSession() {
 
 function renderHeader() {
   const r = lab.robot;
-  $("#robot-name").textContent = r.name;
+  const name = r.names?.[getLang()] ?? r.name; // the robot file's [names]
+  $("#robot-name").textContent = name;
   $("#robot-meta").textContent = `${t("start.dof", { n: r.dof })} · ${jointString(r.joints)}`;
   $("#robot-meta").title = t("joint.types_title");
-  document.title = `${r.name} · RoboDyn Lab`;
+  document.title = `${name} · RoboDyn Lab`;
 }
 
 function onLangChange() {

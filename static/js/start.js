@@ -45,7 +45,7 @@ function robotCard(robot, { user = false, reposted = false } = {}) {
     <div class="meta"><span class="dof"></span><code class="types"></code>${source ? `<span class="badge">${t(`start.source.${source}`)}</span>` : ""}</div>
     <p class="desc"></p>
     <span class="cta">${t("start.open_lab")} <span aria-hidden="true">→</span></span>`;
-  a.querySelector(".robot-name").textContent = robot.name;
+  a.querySelector(".robot-name").textContent = robot.names?.[getLang()] ?? robot.name;
   a.querySelector(".dof").textContent = t("start.dof", { n: robot.dof });
   a.querySelector(".types").textContent = jointString(joints);
   const p = a.querySelector(".desc");

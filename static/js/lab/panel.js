@@ -31,6 +31,16 @@ export function relabelPanel() {
   renderLegend();
   relabelPartChecks();
   relabelToolLegend();
+  relabelPoses();
+}
+
+/** A pose's label in the current language (the robot file's `[pose_names]`, via `pose_names`). */
+function poseLabel(name) {
+  return lab.robot.pose_names?.[name]?.[getLang()] ?? name;
+}
+
+function relabelPoses() {
+  for (const b of document.querySelectorAll("#presets [data-pose]")) b.textContent = poseLabel(b.dataset.pose);
 }
 
 function buildPresets() {
@@ -58,7 +68,9 @@ function buildPresets() {
   }).dataset.preset = "zero";
   for (const [name, q] of Object.entries(lab.robot.poses || {})) {
     if (name === "zero" || !Array.isArray(q) || q.length !== joints.length) continue; // "zero" has its own button
-    add(name, null, () => (lab.state.q = q.slice()), false).dataset.preset = name;
+    const b = add(poseLabel(name), null, () => (lab.state.q = q.slice()), false);
+    b.dataset.preset = name;
+    b.dataset.pose = name;
   }
   add("lab.preset.random", "lab.preset.random_title", () => {
     lab.state.q = joints.map((j) => {
