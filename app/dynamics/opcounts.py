@@ -6,9 +6,9 @@ The lecture ("Vergleich der Ansätze") quotes, for n joints::
     Lagrange:      32n⁴ + 86n³ + 171n² + 53n − 128 multiplications,
                    25n⁴ + 66n³ + 129n² + 42n − 96 additions
 
-(the classic comparison of J. M. Hollerbach, "A recursive Lagrangian formulation of manipulator
-dynamics", IEEE Trans. SMC 10(11), 1980; the Lagrange figure is for the 4×4-matrix form of Uicker
-and Kahn). Here both methods are *run* on a float-like scalar, :class:`.counting.Counted`, that counts every
+(the lecture's own figures; it names no source for them, and an attribution to a paper of 1980 could
+not be checked against that paper, so the app attributes them to the lecture only. The Lagrange figure
+is for a 4×4-matrix formulation in the manner of Uicker and Kahn). Here both methods are *run* on a float-like scalar, :class:`.counting.Counted`, that counts every
 multiplication and addition (a subtraction counts as an addition, a division separately; negation,
 sin and cos are not arithmetic and are counted apart as ``trig``):
 

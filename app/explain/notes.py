@@ -20,7 +20,7 @@ SLIDE_NOTES: dict[str, dict[str, str]] = {
     },
     "forward.vd": {
         "de": "Die Folie schreibt ⁱω_{i+1}, ⁱω̇_{i+1}: das sind Winkelgeschwindigkeit und -beschleunigung "
-        "von Glied i+1, ausgedrückt in {i}.",
+        "von Segment i+1, ausgedrückt in {i}.",
         "en": "The slide writes ⁱω_{i+1}, ⁱω̇_{i+1}: the angular velocity and acceleration of link i+1, "
         "expressed in frame {i}.",
     },

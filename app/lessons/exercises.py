@@ -70,7 +70,8 @@ def public_view(inst: Instance, lang: str) -> dict:
         "title": spec.title.get(lang),
         "prompt": _md(spec.prompt.get(lang), lang, inst.vars),
         "hints": len(spec.hints),
-        "tolerance": spec.rtol,
+        # the relative tolerance the checker applies (its fields' own, so exact fields report 0)
+        "tolerance": max((f.rtol for f in inst.fields), default=spec.rtol),
     }
     if spec.kind in ("choice", "ordering"):
         texts = {o.id: o.text.get(lang) for o in spec.options}

@@ -71,7 +71,7 @@ const STRINGS = {
     "cmp.col.t_pin": "pinocchio",
     "cmp.note.count": "How it is counted: both methods run on a number type that counts every multiplication and addition (a subtraction counts as an addition); the results are checked against pinocchio. Run times are of the ordinary float code (best of several runs), in µs; pinocchio's compiled recursive Newton–Euler for reference.",
     "cmp.note.ne": "This app's Newton–Euler is a general implementation (any joint axis, rotations by Rodrigues' formula, no shortcuts for DH frames), so it does more work per link than the optimised recursion the lecture counts — but it stays linear in n.",
-    "cmp.note.la": "The Lagrange code is the textbook 4×4-matrix form (Uicker–Kahn): D_ik = Σ tr(U_jk J_j U_jiᵀ), nothing hoisted out of the sums. The lecture's figures are J. M. Hollerbach's (IEEE Trans. SMC, 1980). “Optimisations are possible for both methods” (lecture).",
+    "cmp.note.la": "The Lagrange code is the textbook 4×4-matrix form (Uicker–Kahn): D_ik = Σ tr(U_jk J_j U_jiᵀ), nothing hoisted out of the sums. The figures are the lecture's (it names no source for them). “Optimisations are possible for both methods” (lecture).",
   },
   de: {
     "cmp.crumb": "Newton–Euler und Lagrange",
@@ -125,7 +125,7 @@ const STRINGS = {
     "cmp.col.t_pin": "pinocchio",
     "cmp.note.count": "Wie gezählt wird: Beide Verfahren laufen mit einem Zahlentyp, der jede Multiplikation und Addition zählt (eine Subtraktion zählt als Addition); die Ergebnisse werden mit pinocchio geprüft. Die Laufzeiten sind die des gewöhnlichen Gleitkomma-Codes (bester von mehreren Läufen), in µs; pinocchios kompiliertes rekursives Newton–Euler zum Vergleich.",
     "cmp.note.ne": "Das Newton–Euler dieser App ist allgemein gehalten (beliebige Gelenkachsen, Drehungen nach Rodrigues, keine Abkürzungen für DH-Frames) und rechnet je Armteil mehr als die optimierte Rekursion, die die Vorlesung zählt – bleibt aber linear in n.",
-    "cmp.note.la": "Der Lagrange-Code ist die Lehrbuchform mit 4×4-Matrizen (Uicker–Kahn): D_ik = Σ tr(U_jk J_j U_jiᵀ), nichts aus den Summen herausgezogen. Die Zahlen der Vorlesung stammen von J. M. Hollerbach (IEEE Trans. SMC, 1980). „Bei beiden Verfahren sind Optimierungen möglich“ (Vorlesung).",
+    "cmp.note.la": "Der Lagrange-Code ist die Lehrbuchform mit 4×4-Matrizen (Uicker–Kahn): D_ik = Σ tr(U_jk J_j U_jiᵀ), nichts aus den Summen herausgezogen. Die Zahlen sind die der Vorlesung (sie nennt keine Quelle dafür). „Bei beiden Verfahren sind Optimierungen möglich“ (Vorlesung).",
   },
 };
 

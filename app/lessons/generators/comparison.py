@@ -33,4 +33,6 @@ def opcount_ratio(inst: Instance, rng, params: dict) -> None:
         inst.vars[k] = Quantity(v, "", kind="int")
     ratio = counts[f"lagrange_{op}"] / counts[f"ne_{op}"]
     inst.vars["ratio"] = Quantity(ratio, "", digits=3)
-    add_field(inst, "answer", r"N_{L}/N_{NE}", "one", ratio, unit="", rtol=0.02)
+    tol_pct = 2  # stated in the prompt ({{v:tol_pct}} %) and applied by the checker: one number
+    inst.vars["tol_pct"] = Quantity(tol_pct, "", kind="int")
+    add_field(inst, "answer", r"N_{L}/N_{NE}", "one", ratio, unit="", rtol=tol_pct / 100)

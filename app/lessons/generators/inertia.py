@@ -115,6 +115,8 @@ def principal_plate(inst: Instance, rng, params: dict) -> None:
             "ixx": Quantity(a, "kg·m²"),
             "iyy": Quantity(c, "kg·m²"),
             "ixy": Quantity(b, "kg·m²"),
+            # the entry of ᴬI (minus the product integral ∫xy dm): tan 2φ = 2·I_xy/(i_xx − i_yy)
+            "ixy_entry": Quantity(-b, "kg·m²"),
             "moments": Quantity(moments, "kg·m²"),
             "R": Quantity(R, ""),
             "phi": Quantity(float(phi), "rad"),
