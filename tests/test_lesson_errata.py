@@ -140,3 +140,28 @@ def test_the_lectures_word_segment_not_glied():
     ]
     for path in paths:
         assert "Glied" not in path.read_text(encoding="utf-8"), path
+
+
+def test_lesson_text_names_no_code_modules():
+    for path in [*LESSONS.glob("*/*.md"), *LESSONS.glob("*/lesson.toml")]:
+        if path.name == "README.md" and path.parent == LESSONS:
+            continue
+        assert not re.search(r"`app\.[a-z_.]+`", path.read_text(encoding="utf-8")), path
+
+
+def test_english_title_of_lesson_8():
+    assert content.get_lesson("lagrange").title.get("en") == "Lagrangian dynamics"
+
+
+@pytest.mark.parametrize("lang", ["de", "en"])
+def test_feedback_in_singular_and_plural(lang):
+    from app.lessons import ui
+
+    one = {
+        "de": ("1 Eintrag weicht ab.", "Nach einem weiteren Fehlversuch"),
+        "en": ("1 entry differs.", "after one more wrong attempt"),
+    }
+    assert ui.t("fb.entries", lang, n=1) == one[lang][0]
+    assert one[lang][1] in ui.t("fb.solution_after", lang, n=1)
+    assert ui.t("fb.entries", lang, n=2).startswith("2 ")
+    assert "{n}" not in ui.t("fb.solution_after", lang, n=3) and "3" in ui.t("fb.solution_after", lang, n=3)

@@ -122,6 +122,7 @@ STRINGS: dict[str, dict[str, str]] = {
     },
     "fb.components": {"de": "Komponenten {which} weichen ab.", "en": "Components {which} differ."},
     "fb.entries": {"de": "{n} Einträge weichen ab.", "en": "{n} entries differ."},
+    "fb.entries_one": {"de": "1 Eintrag weicht ab.", "en": "1 entry differs."},
     "fb.too_large": {"de": "Dein Wert ist zu groß.", "en": "Your value is too large."},
     "fb.too_small": {"de": "Dein Wert ist zu klein.", "en": "Your value is too small."},
     "fb.sign": {
@@ -144,6 +145,10 @@ STRINGS: dict[str, dict[str, str]] = {
     "fb.solution_after": {
         "de": "Nach {n} weiteren Fehlversuchen wird die Lösung gezeigt.",
         "en": "The solution is shown after {n} more wrong attempts.",
+    },
+    "fb.solution_after_one": {
+        "de": "Nach einem weiteren Fehlversuch wird die Lösung gezeigt.",
+        "en": "The solution is shown after one more wrong attempt.",
     },
     # --- typical mistakes ---
     "mis.no_gravity": {
@@ -247,6 +252,14 @@ STRINGS: dict[str, dict[str, str]] = {
 
 
 def t(key: str, lang: str, **params) -> str:
+    """The string ``key`` in ``lang`` with ``{param}`` filled in; ``n = 1`` takes the singular form
+    ``key_one`` where there is one ("1 Eintrag weicht ab", not "1 Einträge weichen ab").
+
+    >>> t("fb.entries", "de", n=1), t("fb.entries", "en", n=3)
+    ('1 Eintrag weicht ab.', '3 entries differ.')
+    """
+    if params.get("n") == 1 and f"{key}_one" in STRINGS:
+        key = f"{key}_one"
     s = STRINGS[key][lang]
     for k, v in params.items():
         s = s.replace("{" + k + "}", str(v))
