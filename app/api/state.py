@@ -97,7 +97,8 @@ def parse_message(
 
 
 def parse_overlays(msg: Mapping) -> dict:
-    """What the 3D view draws: ``overlays`` {parts (from the notation's PART_ORDER), frames, vectors}."""
+    """What the 3D view draws: ``overlays`` {parts (from the notation's PART_ORDER), frames, vectors,
+    label_scale (optional: the size of the 3D view's labels, × normal, in [LABEL_SCALE_MIN, MAX])}."""
     ov = msg.get("overlays") or {}
     if not isinstance(ov, Mapping):
         raise StateError("overlays must be an object")
@@ -108,4 +109,7 @@ def parse_overlays(msg: Mapping) -> dict:
         "parts": parts,
         "frames": bool(ov.get("frames", False)),
         "vectors": bool(ov.get("vectors", False)),
+        "label_scale": limits.check_range(
+            "overlays.label_scale", ov.get("label_scale", 1.0), limits.LABEL_SCALE_MIN, limits.LABEL_SCALE_MAX
+        ),
     }

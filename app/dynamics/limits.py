@@ -43,6 +43,10 @@ SPEED_DEFAULT = 1.0
 #: at most this much wall time (s) is simulated per frame (a stalled tab does not cause a burst)
 MAX_FRAME_SECONDS = 0.1
 
+# the 3D view's label size, × its normal size (the lab's presentation mode sends 1, 1.5 or 2)
+LABEL_SCALE_MIN = 0.5
+LABEL_SCALE_MAX = 3.0
+
 
 def check_range(name: str, value, lower: float, upper: float, unit: str = "") -> float:
     """A finite number in [lower, upper]; else :class:`StateError` saying ``name = v unit is outside …``."""

@@ -102,6 +102,8 @@ class RobotScene:
         self._arcs: tuple[ov.JointAxes, ov.TorqueArcs] | None = None
         self._q = None
         self._overlays = {"parts": [], "frames": False, "vectors": False}
+        self.label_scale = 1.0  # × the labels' normal size (overlays["label_scale"]: presentation mode)
+        self._label_bases: list[float] | None = None
         q0 = self._default_q() if q is None else np.asarray(q, dtype=float)
         self.update(q0, {}, self._overlays)
 
@@ -139,6 +141,7 @@ class RobotScene:
         # lecture frames {0} … {n}, fixed in their joint frame
         self._frame_local = [self.robot.T_base.copy()] + [self._F[i] for i in range(n)]
         self._frames = []
+        self._labels = []  # every label of the scene (their size follows set_label_scale)
         for i, T in enumerate(self._frame_local):
             fr = s.add_frame(
                 f"{self._link_names[i]}/frame_{i}",
@@ -149,12 +152,14 @@ class RobotScene:
                 position=T[:3, 3],
                 visible=False,
             )
-            s.add_label(
-                f"{self._link_names[i]}/frame_{i}/label",
-                f"{{{i}}}",
-                position=(0.02 * L, 0.02 * L, 0.02 * L),
-                anchor="bottom-left",
-                font_screen_scale=0.9,
+            self._labels.append(
+                s.add_label(
+                    f"{self._link_names[i]}/frame_{i}/label",
+                    f"{{{i}}}",
+                    position=(0.02 * L, 0.02 * L, 0.02 * L),
+                    anchor="bottom-left",
+                    font_screen_scale=0.9,
+                )
             )
             self._frames.append(fr)
         # vector labels: ⁱu_{i+1} near the tip origin i+1 (on frame {i+1}), ⁱu_Ci at the middle of the vector
@@ -175,6 +180,7 @@ class RobotScene:
                         visible=False,
                     )
                 )
+        self._labels.extend(self._u_labels)
         # the vectors: ⁱu_Ci is fixed in joint frame i, and so is ⁱ⁻¹u_i when joint i is revolute (its
         # joint frame keeps the origin of {i-1}): those are drawn once under the joint node and cost
         # nothing per update; ⁱ⁻¹u_i across a prismatic joint i is redrawn in the world frame.
@@ -268,6 +274,19 @@ class RobotScene:
                 fr.visible = frames
             self._draw_vectors(R, t, vectors)
             self._set_see_through(self._overlays["see_through"])
+            self.set_label_scale(overlays.get("label_scale", 1.0))
+
+    def set_label_scale(self, scale: float) -> None:
+        """Every label at ``scale`` × its normal size (the lab's presentation mode: 1, 1.5, 2)."""
+        scale = float(scale)
+        if scale == self.label_scale:
+            return
+        if self._label_bases is None:  # the sizes they were made with (label_scale 1 until now)
+            self._label_bases = [label.font_screen_scale for label in self._labels]
+        for label, base in zip(self._labels, self._label_bases, strict=True):
+            label.font_screen_scale = base * scale
+        self.label_scale = self._trace.label_scale = scale
+        self._trace.rescale()
 
     def _check_alive(self) -> None:
         if self._removed:
@@ -398,6 +417,7 @@ class RobotScene:
                     "frames": self._overlays["frames"],
                     "vectors": self._overlays["vectors"],
                     "see_through": self._see_through,
+                    "label_scale": self.label_scale,
                 },
                 "torque_ref": self.torque_ref,
                 "force_ref": self.force_ref,

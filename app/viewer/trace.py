@@ -31,6 +31,7 @@ class Trace:
         ] = {}  # name → ([Arrows, label node | None], origin, vector, rgb, label)
         self._hulls: dict[int, object] = {}
         self._highlight: tuple[int, tuple] | None = None
+        self.label_scale = 1.0  # × the labels' normal size (RobotScene.set_label_scale)
 
     def show(self, name: str, origin, vector, colour="#9467bd", label: str | None = None) -> None:
         """Draw (or move) the arrow ``name`` from ``origin`` along ``vector`` (world, m)."""
@@ -59,7 +60,11 @@ class Trace:
         if label:
             if nodes[1] is None:
                 nodes[1] = self._scene.add_label(
-                    f"{self._root}/{key}/label", label, position=o + v, anchor="bottom-left"
+                    f"{self._root}/{key}/label",
+                    label,
+                    position=o + v,
+                    anchor="bottom-left",
+                    font_screen_scale=self.label_scale,
                 )
             else:
                 nodes[1].text = label
@@ -68,6 +73,12 @@ class Trace:
             nodes[1].remove()
             nodes[1] = None
         self._arrows[name] = (nodes, o, v, rgb, label)
+
+    def rescale(self) -> None:
+        """The labels drawn so far at the current ``label_scale``."""
+        for (_, label), *_ in self._arrows.values():
+            if label is not None:
+                label.font_screen_scale = self.label_scale
 
     def clear(self) -> None:
         """Remove every arrow."""
