@@ -154,10 +154,10 @@ BAD_BODIES = [
     ({"q": [0.1], "qd": [0, 0], "qdd": [0, 0]}, "q must have 2 entries"),
     ({"q": [0, 0], "qd": [0, 0, 0], "qdd": [0, 0]}, "qd must have 2 entries"),
     ({"q": [0, 0], "qd": [0, 0]}, "qdd: Field required"),
-    ({"q": [0, 9.0], "qd": [0, 0], "qdd": [0, 0]}, "q[1] = 9 is outside the allowed range"),
-    ({"q": [0, 0], "qd": [1e9, 0], "qdd": [0, 0]}, "qd[0]"),
+    ({"q": [0, 9e3], "qd": [0, 0], "qdd": [0, 0]}, "joint 2: q = 9000 rad is outside the allowed range"),
+    ({"q": [0, 0], "qd": [1e9, 0], "qdd": [0, 0]}, "joint 1: qd = 1e+09 rad/s"),
     ({"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "gravity": [0, 0]}, "gravity"),
-    ({"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "friction": [-1, 0]}, "friction[0]"),
+    ({"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "friction": [-1, 0]}, "joint 1: friction = -1"),
     ({"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "tool_load": {"force": [1, 2]}}, "tool_load.force"),
     ({"q": ["a", 0], "qd": [0, 0], "qdd": [0, 0]}, "q.0"),
     ({"q": [0, 0], "qd": [0, 0], "qdd": [0, 0], "extra": 1}, "extra"),
@@ -169,6 +169,86 @@ def test_bad_state_gives_422_with_message(client, b, message):
     r = client.post("/api/robots/lecture-2link/dynamics", json=b)
     assert r.status_code == 422
     assert message in r.json()["detail"]
+
+
+# --- states beyond the joint limits: computed, with warnings (issue 10, item 9) -------------------
+
+#: Corke's nominal Puma pose as he writes it: q3 = +π lies beyond the joint's +45°
+QN = [0.0, np.pi / 4, np.pi, 0.0, np.pi / 4, 0.0]
+QN_WARNING = "joint 3: q = 3.1416 rad is outside the joint's range [-3.927, 0.7854] rad"
+
+
+def test_corke_qn_is_computed_with_a_warning(client):
+    """/dynamics, /rnea and /forward-dynamics answer at qn, say which joint is out, and the numbers
+    are those of the same configuration inside the limits (q3 = −π)."""
+    puma = builtin_robot("puma560")
+    state = {"q": QN, "qd": [1.0] * 6, "qdd": [1.0] * 6}
+    inside = {**state, "q": [0.0, np.pi / 4, -np.pi, 0.0, np.pi / 4, 0.0]}
+    d = client.post("/api/robots/puma560/dynamics", json=state)
+    assert d.status_code == 200, d.text
+    assert d.json()["warnings"] == [QN_WARNING]
+    ref = client.post("/api/robots/puma560/dynamics", json=inside).json()
+    assert "warnings" not in ref, "no warnings field for a state inside the limits"
+    assert_close(d.json()["tau"], ref["tau"], rtol=1e-9, what="τ(qn) = τ(q3 = −π)")
+    r = client.post("/api/robots/puma560/rnea", json=state)
+    assert r.status_code == 200 and r.json()["warnings"] == [QN_WARNING]
+    assert_close(r.json()["tau"], newton_euler(puma, np.array(QN), np.ones(6), np.ones(6)).tau, rtol=1e-12)
+    f = client.post(
+        "/api/robots/puma560/forward-dynamics", json={"q": QN, "qd": [0] * 6, "tau": d.json()["tau"]}
+    )
+    assert f.status_code == 200 and f.json()["warnings"] == [QN_WARNING]
+
+
+def test_every_joint_out_of_range_is_named(client):
+    d = client.post(
+        "/api/robots/lecture-2link/dynamics", json={"q": [7.0, -9.0], "qd": [0, 0], "qdd": [0, 0]}
+    )
+    assert d.status_code == 200, d.text
+    w = d.json()["warnings"]
+    assert len(w) == 2 and w[0].startswith("joint 1: q = 7 rad") and w[1].startswith("joint 2: q = -9 rad")
+    assert np.all(np.isfinite(d.json()["tau"]))
+
+
+def test_prismatic_joint_out_of_range_speaks_metres(client):
+    scara = builtin_robot("scara")
+    k = int(np.flatnonzero(scara.is_prismatic)[0])
+    q = [0.0] * scara.dof
+    q[k] = scara.upper[k] + 0.5
+    d = client.post(
+        "/api/robots/scara/dynamics", json={"q": q, "qd": [0] * scara.dof, "qdd": [0] * scara.dof}
+    )
+    assert d.status_code == 200, d.text
+    (w,) = d.json()["warnings"]
+    assert w.startswith(f"joint {k + 1}: q = ") and w.endswith(" m"), w
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"q": [1e3 + 1, 0]}, "joint 1: q = 1001 rad is outside the allowed range [-1000, 1000] rad"),
+        ({"q": [0, -1e9]}, "joint 2: q = -1e+09 rad"),
+        ({"qdd": [0, 1e6]}, "joint 2: qdd = 1e+06 rad/s²"),
+        ({"q": [0, 0, 0]}, "q must have 2 entries"),
+    ],
+)
+def test_absurd_states_are_still_refused(client, change, message):
+    state = {"q": [0.1, 0.2], "qd": [0.0, 0.0], "qdd": [0.0, 0.0], **change}
+    for path in ("dynamics", "rnea"):
+        r = client.post(f"/api/robots/lecture-2link/{path}", json=state)
+        assert r.status_code == 422 and message in r.json()["detail"], r.json()
+
+
+def test_lab_socket_dynamics_carry_the_warnings(client):
+    info = client.post("/api/sessions", json={"robot": "puma560"}).json()
+    assert info["limits"]["max_q"] == 1e3
+    with client.websocket_connect(info["ws"]) as ws:
+        msg = {"type": "state", "seq": 1, "q": QN, "qd": [0] * 6, "qdd": [0] * 6}
+        ws.send_text(json.dumps(msg))
+        reply = json.loads(ws.receive_text())
+        assert reply["type"] == "dynamics" and reply["warnings"] == [QN_WARNING], reply
+        ws.send_text(json.dumps({**msg, "seq": 2, "q": [0.0] * 6}))
+        reply = json.loads(ws.receive_text())
+        assert reply["type"] == "dynamics" and "warnings" not in reply
 
 
 @pytest.mark.parametrize("literal", ["NaN", "Infinity", "-Infinity"])
@@ -274,7 +354,7 @@ def test_session_websocket_matches_dynamics_endpoint(client):
         ref = client.post("/api/robots/panda/dynamics", json=b).json()
         for k in ("tau", "inertial", "coriolis", "gravity", "friction", "mass_matrix"):
             assert_close(reply[k], ref[k], rtol=0, what=k)
-        ws.send_text(json.dumps({"type": "state", "seq": 2, **b, "q": [99] * 7}))
+        ws.send_text(json.dumps({"type": "state", "seq": 2, **b, "q": [9999] * 7}))
         err = json.loads(ws.receive_text())
         assert err["type"] == "error" and err["seq"] == 2 and "outside the allowed range" in err["detail"]
         ws.send_text("not json")

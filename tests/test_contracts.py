@@ -126,6 +126,8 @@ def test_every_route_sends_its_declared_model(client, openapi):
     for fmt in ("csv", "json", "latex"):
         c("post", f"/api/robots/lecture-2link/rnea/export?format={fmt}", 200, json=STATE)
     user = c("post", "/api/robots", 201, json=DH_ROBOT).json()
+    c("get", f"/api/robots/{user['id']}/download", 200)
+    c("get", "/api/robots/catalog", 200)
     c("post", f"/api/robots/{user['id']}/dynamics", 200, json={"q": [0.1], "qd": [0.0], "qdd": [0.0]})
     c("post", "/api/robots/lecture-2link/lagrange", 200, json=STATE)
     c("get", "/api/opcounts?n_max=3", 200)
@@ -164,7 +166,7 @@ def test_errors_are_detail_strings_with_documented_codes(client, openapi):
     c("delete", "/api/sessions/nope", 404)
     c("post", "/api/sessions", 404, json={"robot": "nope"})
     c("post", "/api/robots/nope/dynamics", 404, json=STATE)
-    bad = {**STATE, "q": [7.0, 0.0]}
+    bad = {**STATE, "q": [7e3, 0.0]}
     r = c("post", "/api/robots/lecture-2link/dynamics", 422, json=bad)
     assert "is outside the allowed range" in r.json()["detail"]
     c("post", "/api/robots/lecture-2link/rnea", 422, json={"q": [0.1]})  # pydantic's check, our message

@@ -53,16 +53,16 @@ def client():
 @pytest.mark.parametrize(
     ("change", "message", "http"),
     [
-        ({"q": [4.0, 0.0]}, "q[0] = 4 is outside the allowed range", True),
-        ({"qd": [0.0, 2e3]}, "qd[1] = 2000 is outside the allowed range", True),
+        ({"q": [4e3, 0.0]}, "joint 1: q = 4000 rad is outside the allowed range", True),
+        ({"qd": [0.0, 2e3]}, "joint 2: qd = 2000 rad/s is outside the allowed range", True),
         ({"q": [0.1]}, "q must have 2 entries", True),
         (
             {"tool_load": {"force": [0, 0, 1e9]}},
-            "tool_load.force[2] = 1e+09 is outside the allowed range",
+            "tool_load.force: z = 1e+09 N is outside the allowed range",
             True,
         ),
         # JSON.stringify(NaN) is null: the socket's parser says so; over HTTP pydantic refuses null first
-        ({"qdd": [0.0, None]}, "qdd[1] is not a finite number", False),
+        ({"qdd": [0.0, None]}, "joint 2: qdd is not a finite number", False),
     ],
 )
 def test_http_and_websocket_refuse_a_state_with_the_same_words(client, change, message, http):

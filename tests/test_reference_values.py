@@ -9,8 +9,12 @@ Sources of the numbers (both print Corke's model with his parameters, standard D
   (scilab.ninja/rtsx/online-help/inertia/): ``M = inertia(p560, q_n)``, printed to 7 decimals.
 
 Corke's ``inertia`` includes the reflected motor inertia Jm·G² on the diagonal, so it is compared with the
-robot loaded with ``motor=True``; ``gravload`` does not depend on it. Corke's ``rne`` also adds viscous and
-Coulomb friction, which is why its full torques at q̇ ≠ 0 are not used here.
+robot loaded with ``motor=True``; ``gravload`` does not depend on it. Corke's ``rne`` adds the whole motor
+model: the rotor inertia Jm·G²·q̈, the viscous friction B·G²·q̇ and the Coulomb friction |G|·Tc (Tc⁺ for
+q̇ > 0, Tc⁻ for q̇ < 0, all at the motor side; his ``Link.friction``). The app models the first two
+(``motor=True``), not Coulomb friction, so his published ``rne`` values (``test_rne``) are compared with
+our τ plus |G|·Tc⁺ added here, and the rigid model (no motor) is compared with the values the issue
+quotes for it.
 
 Tolerance: half a unit in the last printed digit (0.5·10⁻⁴ resp. 0.5·10⁻⁷), plus 10⁻¹² for rounding.
 Each value is checked against pinocchio (:func:`decompose`) and against the lecture's recursion
@@ -58,6 +62,24 @@ INERTIA_QN_7 = np.array(
 #: RTB-Python tests/test_DHRobot.py, test_itorque: puma.itorque(qn, qdd) = M(qn)·qdd, N·m.
 ITORQUE_QDD = np.array([1.0, 2.0, 3.0, 1.0, 2.0, 3.0])
 ITORQUE_QN = np.array([3.1500, 9.4805, 3.6189, 0.1901, 0.3519, 0.5823])
+
+#: RTB-Python tests/test_DHRobot.py, test_rne: puma.rne(qn, qd, qdd[, grav, fext]) with the motor model
+#: (rotor inertia, viscous and Coulomb friction), N·m; printed to 4 … 6 significant digits.
+ONES = np.ones(6)
+RNE_QN = {
+    "qd0_qdd1": (ZERO, ONES, None, [3.35311, 36.0025, 7.42596, 0.190043, 0.203441, 0.194133]),
+    "qd1_qdd1": (ONES, ONES, None, [32.4952, 60.867, 17.7436, 1.45452, 1.29911, 0.713781]),
+    "qd1_qdd0": (ONES, ZERO, None, [29.1421, 56.5044, 16.3528, 1.26448, 1.12392, 0.519648]),
+    "qd1_qdd1_no_gravity": (ONES, ONES, np.zeros(3), [32.4952, 29.2271, 11.7085, 1.45452, 1.27086, 0.713781]),
+}
+#: rne(qn, 1, 1) of the rigid model (no motor inertia, no friction), as issue 10 quotes it (4 decimals).
+#: Recomputed here: pinocchio and the recursion give (1.17801, 35.46061, 6.09706, 0.00048, 0.03511,
+#: 0.00022), so the quoted values are those of the rigid model; Corke's own rne(qn, 1, 1) above is larger
+#: by the motor model (Jm·G² on joint 2 alone is 2.32 N·m, B·G² 9.50 N·m, |G|·Tc⁺ 13.58 N·m).
+RNE_QN_RIGID = np.array([1.1780, 35.4606, 6.0971, 0.0005, 0.0351, 0.0002])
+#: Corke's motor-side Coulomb friction Tc⁺ and gear ratios G (robots/puma560/robot.toml [links.motor])
+TC_PLUS = np.array([0.395, 0.126, 0.132, 11.2e-3, 9.26e-3, 3.96e-3])
+GEAR = np.array([-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686])
 
 TOL_4 = 0.5e-4 + 1e-12
 TOL_7 = 0.5e-7 + 1e-12
@@ -149,3 +171,38 @@ def test_re_expressed_tensors_leave_the_dynamics_unchanged(motor):
         np.testing.assert_allclose(tau_ne, tau_exact, rtol=0, atol=1e-9 * max(1.0, np.abs(tau_exact).max()))
     # and the difference is not vacuous: the tensors themselves do differ
     assert not np.allclose(exact.inertias[3].inertia, robot.pin_model.inertias[3].inertia)
+
+
+def test_rne_at_qn_of_the_rigid_model(puma):
+    """rne(qn, 1, 1) without the motor model (and without friction): pinocchio and the recursion give the
+    values issue 10 quotes, also at Corke's q3 = +π, which the API accepts with a warning."""
+    for q in (QN, puma.poses["qn"]):
+        d = decompose(puma, q, ONES, ONES)
+        np.testing.assert_allclose(d.friction, ZERO, atol=0)
+        np.testing.assert_allclose(d.tau, RNE_QN_RIGID, rtol=0, atol=TOL_4)
+        np.testing.assert_allclose(newton_euler(puma, q, ONES, ONES).tau, RNE_QN_RIGID, rtol=0, atol=TOL_4)
+
+
+@pytest.mark.parametrize("case", list(RNE_QN))
+def test_corke_rne_at_qn_is_our_motor_model_plus_coulomb_friction(puma_motor, case):
+    """Corke's published rne(qn, …) = our τ with the motor model (Jm·G², B·G²) + |G|·Tc⁺ where q̇ > 0.
+
+    His values are printed to 6 significant digits (60.867: 5), so the tolerance is 1.5e-4 (his own
+    ``decimal=4``) on the larger numbers."""
+    qd, qdd, gravity, ref = RNE_QN[case]
+    tau = decompose(puma_motor, QN, qd, qdd, gravity=gravity).tau
+    coulomb = np.where(qd > 0, np.abs(GEAR) * TC_PLUS, 0.0)
+    np.testing.assert_allclose(tau + coulomb, ref, rtol=0, atol=1.5e-4)
+    if not qd.any():
+        return
+    # and the rigid model is far from it: the motor model is what his rne adds
+    rigid = decompose(builtin_robot("puma560"), QN, qd, qdd, gravity=gravity).tau
+    assert np.abs(rigid - np.asarray(ref)).max() > 1.0
+
+
+def test_corke_rne_with_an_end_effector_wrench(puma):
+    """rne(qn, 0, 0, fext=[1, 2, 3, 1, 2, 3]) (test_rne's t5): the wrench on the end effector in
+    frame {6} is the app's tool load f_N, n_N (no motor term enters at q̇ = q̈ = 0)."""
+    tau = decompose(puma, QN, ZERO, ZERO, f_N=np.array([1.0, 2, 3]), n_N=np.array([1.0, 2, 3])).tau
+    ref = [0.642756, 29.0866, 4.70321, 2.82843, -1.97175, 3]
+    np.testing.assert_allclose(tau, ref, rtol=0, atol=1.5e-4)

@@ -96,6 +96,7 @@ class DynamicsResponse(Out):
     friction: list[float]
     tool: list[float]
     mass_matrix: list[list[float]]
+    warnings: list[str] | None = Field(None, description="joints whose q lies outside their range")
 
 
 #: a vector (3), a rotation matrix (3×3) or a number, SI units
@@ -148,6 +149,7 @@ class RneaResponse(Out):
     steps: list[RneaStep]
     units: dict[str, str]
     frames: Literal["dh", "urdf-joint-axis"]
+    warnings: list[str] | None = Field(None, description="joints whose q lies outside their range")
     equations: list[Equation] | None = None
     summary: RneaSummary | None = None
     lecture_example: dict[str, Any] | None = None
@@ -155,6 +157,7 @@ class RneaResponse(Out):
 
 class ForwardResponse(Out):
     qdd: list[float]
+    warnings: list[str] | None = Field(None, description="joints whose q lies outside their range")
 
 
 class LagrangeResponse(Out):
@@ -196,6 +199,7 @@ class OpCountRow(Out):
 class Limits(Out):
     """The bounds the server enforces (app/dynamics/limits.py), SI units."""
 
+    max_q: float
     dt_min: float
     dt_max: float
     speed_min: float

@@ -10,14 +10,13 @@ import numpy as np
 
 from app.dynamics.chain import Robot
 from app.dynamics.decomposition import Workspace, decompose, workspace
-from app.dynamics.limits import MAX_TAU
 from app.dynamics.newton_euler import newton_euler
 from app.dynamics.simulate import forward_dynamics
-from app.dynamics.validate import StateError, check_vector
+from app.dynamics.validate import StateError
 from app.explain import export
 from app.explain.equations import explain, lecture_example_symbols
 
-from .state import State, parse_state
+from .state import State, parse_state, parse_torque
 
 
 def dynamics(robot: Robot, state: State, work: Workspace | None = None) -> dict:
@@ -37,7 +36,7 @@ def dynamics(robot: Robot, state: State, work: Workspace | None = None) -> dict:
     )
     out = d.as_dict()
     _check_finite(out)
-    return out
+    return _warn(out, state)
 
 
 def _trace(robot: Robot, state: State):
@@ -61,6 +60,7 @@ def rnea(robot: Robot, state: State, *, equations: bool = False) -> dict:
         "units": export.trace_units(),
         "frames": "dh" if robot.source == "dh" else "urdf-joint-axis",
     }
+    _warn(out, state)
     if equations:
         out["equations"] = explain(
             robot, trace, state.q, state.qd, state.qdd, gravity=state.gravity, f_N=state.f_N, n_N=state.n_N
@@ -107,12 +107,18 @@ def rnea_export(robot: Robot, state: State, fmt: str) -> tuple[str, str]:
 
 def forward(robot: Robot, q, qd, tau, *, gravity=None, friction=None) -> dict:
     """The direct problem: q̈ from q, q̇, τ (with friction Rq̇)."""
-    n = robot.dof
     state = parse_state(robot, q, qd, need_qdd=False, gravity=gravity, friction=friction)
-    tau_v = check_vector("tau", tau, n, lower=-MAX_TAU, upper=MAX_TAU)
+    tau_v = parse_torque(robot, tau)
     qdd = forward_dynamics(robot, state.q, state.qd, tau_v, gravity=state.gravity, friction=state.friction)
     _check_finite({"qdd": qdd})
-    return {"qdd": qdd}
+    return _warn({"qdd": qdd}, state)
+
+
+def _warn(out: dict, state: State) -> dict:
+    """Add ``warnings`` (joints outside their range) to a reply, only where there are any."""
+    if state.warnings:
+        out["warnings"] = list(state.warnings)
+    return out
 
 
 def _check_finite(values: dict) -> None:

@@ -21,15 +21,37 @@ import math
 
 from .validate import StateError
 
-#: slack on the joint limits (rad or m): a slider at its end may round a hair past it
+#: slack on the joint limits (rad or m): a slider at its end may round a hair past it, without a warning
 LIMIT_TOL = 1e-6
-#: bounds on a state that make sense for a teaching robot; beyond them a number is a typo or an attack
+#: bounds on a state that make sense for a teaching robot; beyond them a number is a typo or an attack.
+#: The joint limits are not among them: they bound the sliders, and a state beyond them (Corke's
+#: qn of the Puma 560 has q3 = π > 45°) is computed with a warning (:mod:`app.api.state`).
+MAX_Q = 1e3  # rad or m
 MAX_QD = 1e3  # rad/s or m/s
 MAX_QDD = 1e5  # rad/s² or m/s²
 MAX_GRAVITY = 1e3  # m/s²
 MAX_FRICTION = 1e6  # N·m·s/rad or N·s/m
 MAX_LOAD = 1e7  # N or N·m
 MAX_TAU = 1e9  # N·m or N
+
+#: bounds on a robot definition (DH table): a number beyond them is a typo (a = 1e200 m) and would only
+#: fail later, at the first /dynamics
+MAX_LENGTH = 1e3  # m: DH a, d, the centre of mass, prismatic joint limits
+MAX_MASS = 1e6  # kg
+MAX_INERTIA = 1e6  # kg·m²
+MAX_JOINT_RATE = 1e6  # velocity limit, rad/s or m/s
+MAX_EFFORT = 1e9  # effort limit, N·m or N
+MAX_GEAR = 1e5  # gear ratio of a motor model, |G|
+MAX_MOTOR_INERTIA = 1e3  # rotor inertia Jm, kg·m²
+
+#: the unit of each per-joint quantity in messages: (revolute, prismatic)
+JOINT_UNITS = {
+    "q": ("rad", "m"),
+    "qd": ("rad/s", "m/s"),
+    "qdd": ("rad/s²", "m/s²"),
+    "tau": ("N·m", "N"),
+    "friction": ("N·m·s/rad", "N·s/m"),
+}
 
 #: the simulation's fixed step (s): the lab offers 0.5, 1, 2 and 5 ms; above 5 ms a teaching robot's
 #: RK4 drifts visibly, below 0.5 ms one frame costs more steps than the server should spend
@@ -42,6 +64,9 @@ SPEED_MAX = 2.0
 SPEED_DEFAULT = 1.0
 #: at most this much wall time (s) is simulated per frame (a stalled tab does not cause a burst)
 MAX_FRAME_SECONDS = 0.1
+#: at most this much CPU time (s) is spent on one frame of one simulation (~30 frames/s): beyond it
+#: the run falls behind real time instead of taking the CPU from the other students
+MAX_FRAME_CPU_SECONDS = 0.008
 
 # the 3D view's label size, × its normal size (the lab's presentation mode sends 1, 1.5 or 2)
 LABEL_SCALE_MIN = 0.5
@@ -65,6 +90,7 @@ def check_range(name: str, value, lower: float, upper: float, unit: str = "") ->
 def as_dict() -> dict:
     """The limits the lab page needs (SI units), as sent with a new session."""
     return {
+        "max_q": MAX_Q,
         "dt_min": DT_MIN,
         "dt_max": DT_MAX,
         "speed_min": SPEED_MIN,
