@@ -126,6 +126,8 @@ def test_parts_equal_pinocchio(case):
     robot, model = case
     m = robot.pin_model
     data = m.createData()
+    q0 = np.zeros(robot.dof)
+    ref_pot = model.evaluate(q0, q0).e_pot - pin.computePotentialEnergy(m, data, q0)
     for q, qd, qdd in states(robot, 12):
         ev = model.evaluate(q, qd, qdd)
         M = pin.crba(m, data, q)
@@ -139,7 +141,26 @@ def test_parts_equal_pinocchio(case):
         close(ev.mass_matrix @ qdd + ev.coriolis + ev.gravity, ev.tau)
         close(ev.e_kin, pin.computeKineticEnergy(m, data, q, qd))
         close(ev.e_kin, 0.5 * qd @ M @ qd)
-        close(ev.e_pot, pin.computePotentialEnergy(m, data, q))
+        # e_pot differs from pinocchio's −Σ m gᵀc only by the constant e_pot,ref (see the next test)
+        close(ev.e_pot - ref_pot, pin.computePotentialEnergy(m, data, q))
+
+
+def test_potential_energy_is_never_negative(case):
+    """The slide: e_pot,ref,i is a constant such that e_pot,i ≥ 0 — at every state, for every link, and
+    for a planar arm 0 where its centres of mass are lowest (θ₁ = −90°, the rest stretched)."""
+    robot, model = case
+    f_links = [sp.lambdify(model.theta, lk.e_pot) for lk in model.links]
+    rng = np.random.default_rng(15)
+    lo = np.array([max(j.lower, -10.0) for j in robot.joints])
+    hi = np.array([min(j.upper, 10.0) for j in robot.joints])
+    for _ in range(200):
+        q = rng.uniform(lo, hi)
+        assert all(float(f(*q)) >= -1e-12 for f in f_links), q
+        assert model.evaluate(q, np.zeros(robot.dof)).e_pot >= -1e-12
+    if robot.id in ("lecture-2link", "pendulum", "planar-3r"):
+        q_low = np.zeros(robot.dof)
+        q_low[0] = -np.pi / 2
+        assert abs(model.evaluate(q_low, np.zeros(robot.dof)).e_pot) < 1e-12
 
 
 def test_mass_matrix_symmetric_positive_definite(case):

@@ -298,8 +298,17 @@ def _derive(robot: Robot, gravity: np.ndarray, symbolic: bool) -> LagrangeModel:
     def mat(rows_, group=(), simplify=True):
         return sp.Matrix([[alg.to_expr(x, group, simplify=simplify) for x in r] for r in rows_])
 
+    # e_pot,ref,i (slide "Potentielle Energie"): a constant such that e_pot,i ≥ 0 for every θ:
+    # m_i·|⁰g|·r_i with r_i ≥ |⁰u_Ci| (the lengths from the base origin to C_i along the chain); for a
+    # planar arm r_i is its reach, so e_pot,i = 0 where C_i is lowest.
+    g_norm = sp.sqrt(sum((sp.sympify(x) ** 2 for x in table.rows[-1]["gravity"]), sp.Integer(0)))
+    refs, along = [], sp.Integer(0)
+    for i in range(n):
+        step, to_c = table.rows[i]["reach"]
+        refs.append(sp.simplify(table.rows[i]["m"] * g_norm * (along + to_c)))
+        along += step
     links = []
-    for u_c, omega, J_v, J_w, e_lin, e_rot, e_pot_i in link_polys:
+    for (u_c, omega, J_v, J_w, e_lin, e_rot, e_pot_i), ref_i in zip(link_polys, refs, strict=True):
         links.append(
             LinkTerms(
                 u_c=mat([[x] for x in u_c]),
@@ -308,7 +317,7 @@ def _derive(robot: Robot, gravity: np.ndarray, symbolic: bool) -> LagrangeModel:
                 J_omega=mat(J_w, simplify=False),
                 e_kin_lin=alg.to_expr(e_lin, dth),
                 e_kin_rot=alg.to_expr(e_rot, dth),
-                e_pot=alg.to_expr(e_pot_i),
+                e_pot=alg.to_expr(e_pot_i) + ref_i,
             )
         )
     M_e = mat(M)
@@ -317,7 +326,7 @@ def _derive(robot: Robot, gravity: np.ndarray, symbolic: bool) -> LagrangeModel:
     g_e = mat([[x] for x in g])
     tau_e = mat([[x] for x in tau], vel)
     e_kin_e = alg.to_expr(e_kin, dth)
-    e_pot_e = alg.to_expr(e_pot)
+    e_pot_e = alg.to_expr(e_pot) + sum(refs, sp.Integer(0))
     params = dict(table.params)
     fn = sp.lambdify(
         [list(th), list(dth), list(ddth), list(params)],

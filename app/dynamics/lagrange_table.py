@@ -98,6 +98,7 @@ def read_dh_table(robot: Robot, th: tuple[sp.Symbol, ...], gravity: np.ndarray, 
                 "I_c": I_c,
                 "revolute": joint.type == "revolute",
                 "armature": param(f"I_a{k}", arm) if arm else sp.Integer(0),
+                "reach": _reach(joint, a, d, exact(row["alpha"], angle=True), u_c, row["d"]),
             }
         )
     # ⁰g: symbolic magnitude g times the robot's direction (or just the numbers)
@@ -110,3 +111,21 @@ def read_dh_table(robot: Robot, th: tuple[sp.Symbol, ...], gravity: np.ndarray, 
         g_vec = [exact(c) for c in g0]
     rows.append({"gravity": g_vec})
     return DhTable(params, pairs, joint_gens, prismatic, rows)
+
+
+def _reach(joint, a, d, alpha: sp.Expr, u_c, d0: float) -> tuple[sp.Expr, sp.Expr]:
+    """Bounds for e_pot,ref (m): (|origin i−1 → origin i|, |origin i−1 → C_i|), both for every θ.
+
+    In frame {i} the step from origin i−1 to origin i is (a_i, d_i·sin α_i, d_i·cos α_i) and to C_i that
+    plus ⁱu_Ci; a revolute joint only turns these vectors about ᶦ⁻¹e_z, so their lengths do not depend on
+    θ_i. For a prismatic joint d_i runs over the joint's range: its largest |d_i| bounds the length."""
+    ca, sa = sp.cos(alpha), sp.sin(alpha)
+    if joint.type == "revolute":
+        step = [a, d * sa, d * ca]
+        to_c = [step[0] + u_c[0], step[1] + u_c[1], step[2] + u_c[2]]
+        norm = lambda v: sp.sqrt(sum((x**2 for x in v), sp.Integer(0)))  # noqa: E731
+        return norm(step), norm(to_c)
+    d_max = exact(max(abs(joint.lower + d0), abs(joint.upper + d0)))
+    base = [a + u_c[0], u_c[1], u_c[2]]
+    step = sp.sqrt(a**2 + d_max**2)
+    return step, sp.sqrt(sum((x**2 for x in base), sp.Integer(0))) + d_max
