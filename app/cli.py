@@ -13,11 +13,15 @@ def _serve(args: argparse.Namespace) -> int:
 
     from app.api import create_app
     from app.api.settings import Settings
+    from app.api.store import default_data_dir
 
-    settings = Settings(host=args.host, port=args.port, viewer=not args.no_viewer)
+    data = args.data or str(default_data_dir())
+    settings = Settings(host=args.host, port=args.port, viewer=not args.no_viewer, data_dir=data)
     app = create_app(settings)
     url = f"http://{'127.0.0.1' if args.host in ('0.0.0.0', '::') else args.host}:{args.port}/"
-    print(f"RoboDyn Lab: open {url}  (Ctrl+C stops)", flush=True)
+    print(
+        f"RoboDyn Lab: open {url}  (Ctrl+C stops); user robots in {app.state.registry.store.dir}", flush=True
+    )
     if args.open:
         threading.Timer(1.5, webbrowser.open, args=(url,)).start()
     uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, ws="websockets-sansio")
@@ -56,6 +60,12 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--open", action="store_true", help="open a browser")
     s.add_argument("--no-viewer", action="store_true", help="do not start the 3D viewer")
     s.add_argument("--log-level", default="warning")
+    s.add_argument(
+        "--data",
+        metavar="DIR",
+        help="folder where user robots are kept (SQLite + their meshes; default $XDG_DATA_HOME/robodyn-lab "
+        "or ~/.local/share/robodyn-lab)",
+    )
     sub.add_parser("check", help="check a programming exercise: check <exercise> <file.py>")
     d = sub.add_parser("demo", help="print the torque decomposition for a robot")
     d.add_argument("robot", nargs="?", default="lecture-2link")

@@ -17,11 +17,12 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
-from . import routes_lessons, routes_methods, routes_robots, routes_sessions
+from . import routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
 from .sessions import SessionManager
 from .settings import Settings
+from .store import RobotStore
 from .viewer_host import ViewerHost, make_router
 
 log = logging.getLogger("robodyn")
@@ -33,16 +34,24 @@ STATIC = ROOT / "static"
 class BodyLimit:
     """ASGI middleware: refuse request bodies over ``limit`` bytes with 413 (also without Content-Length)."""
 
-    def __init__(self, app, limit: int):
+    def __init__(self, app, limit: int, upload_limit: int | None = None):
         self.app = app
         self.limit = limit
+        #: a robot description package (POST /api/robots as a zip or a form) may be this large
+        self.upload_limit = upload_limit or limit
 
     async def __call__(self, scope, receive, send):
         if scope["type"] != "http":
             return await self.app(scope, receive, send)
-        for k, v in scope.get("headers", []):
-            if k == b"content-length" and v.isdigit() and int(v) > self.limit:
-                return await _send_json(send, 413, f"request body larger than {self.limit} bytes")
+        headers = dict(scope.get("headers", []))
+        limit = self.limit
+        if scope.get("method") == "POST" and scope.get("path") == "/api/robots":
+            ctype = headers.get(b"content-type", b"").split(b";")[0].strip().lower()
+            if ctype.startswith(b"multipart/") or ctype in uploads.ZIP_TYPES_B:
+                limit = self.upload_limit
+        v = headers.get(b"content-length", b"")
+        if v.isdigit() and int(v) > limit:
+            return await _send_json(send, 413, f"request body larger than {limit} bytes")
         seen = 0
 
         async def limited_receive():
@@ -50,14 +59,14 @@ class BodyLimit:
             msg = await receive()
             if msg["type"] == "http.request":
                 seen += len(msg.get("body", b""))
-                if seen > self.limit:
+                if seen > limit:
                     raise _TooLarge()
             return msg
 
         try:
             await self.app(scope, limited_receive, send)
         except _TooLarge:
-            await _send_json(send, 413, f"request body larger than {self.limit} bytes")
+            await _send_json(send, 413, f"request body larger than {limit} bytes")
 
 
 class _TooLarge(Exception):
@@ -123,7 +132,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         default_response_class=JSON,
     )
     app.state.settings = settings
-    app.state.registry = RobotRegistry(settings.max_user_robots)
+    app.state.registry = RobotRegistry(settings.max_user_robots, RobotStore(settings.data_dir))
     app.state.sessions = sessions
     app.state.viewer = host
 
@@ -169,5 +178,5 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return FileResponse(STATIC / "compare.html")
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
-    app.add_middleware(BodyLimit, limit=settings.max_body_bytes)
+    app.add_middleware(BodyLimit, limit=settings.max_body_bytes, upload_limit=uploads.MAX_UPLOAD_BODY)
     return app

@@ -1,17 +1,23 @@
-"""Which robots exist: the built-in library plus robots that users added (kept in memory)."""
+"""Which robots exist: the built-in library, the catalog of example-robot-data arms (``erd-…``, loaded on
+first use) and the robots users added (``user-…``, a content-derived id; kept in :mod:`.store`).
+
+A user robot is built from its stored definition on first use after a start and then held in memory
+(least recently used evicted beyond ``max_user_robots``; the database keeps every one)."""
 
 from __future__ import annotations
 
-import secrets
 import threading
 from collections import OrderedDict
 
 import numpy as np
 
+from app.dynamics import catalog, package
 from app.dynamics.chain import ModelError, Robot
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot, robot_ids
 from app.dynamics.urdf import example_robot_data_share, robot_from_urdf
+
+from .store import RobotStore
 
 
 class UnknownRobot(KeyError):
@@ -24,13 +30,15 @@ class UnknownRobot(KeyError):
 
 
 class RobotRegistry:
-    """Built-in robots by id, user robots by an unguessable id ``user-…`` (least recently used evicted)."""
+    """Built-in robots by id, catalog robots ``erd-…``, user robots ``user-…`` (see the module doc)."""
 
-    def __init__(self, max_user_robots: int = 200):
+    def __init__(self, max_user_robots: int = 200, store: RobotStore | None = None):
         self._user: OrderedDict[str, Robot] = OrderedDict()
         self._lock = threading.Lock()
+        self._building: dict[str, threading.Lock] = {}
         self._max = max_user_robots
         self._builtin_ids = robot_ids()
+        self.store = store if store is not None else RobotStore(None)
 
     @property
     def builtin_ids(self) -> list[str]:
@@ -44,7 +52,30 @@ class RobotRegistry:
             if robot is not None:
                 self._user.move_to_end(robot_id)
                 return robot
-        raise UnknownRobot(robot_id)
+            building = self._building.setdefault(robot_id, threading.Lock())
+        with building:  # one build per id, however many requests ask at once
+            with self._lock:
+                robot = self._user.get(robot_id)
+            if robot is not None:
+                return robot
+            if robot_id in catalog.BY_ID:
+                return self._keep(catalog.catalog_robot(robot_id))
+            definition = self.store.get(robot_id) if robot_id.startswith("user-") else None
+            if definition is None:
+                with self._lock:
+                    self._building.pop(robot_id, None)
+                raise UnknownRobot(robot_id)
+            try:
+                return self._keep(self._build(robot_id, definition))
+            except FileNotFoundError as exc:
+                raise ModelError(f"robot '{robot_id}' cannot be loaded: {exc}") from None
+
+    def definition(self, robot_id: str) -> dict:
+        """The stored definition of a user robot (what ``/download`` sends)."""
+        definition = self.store.get(robot_id) if robot_id.startswith("user-") else None
+        if definition is None:
+            raise UnknownRobot(robot_id)
+        return definition
 
     def add(
         self,
@@ -55,21 +86,68 @@ class RobotRegistry:
         locked: dict[str, float] | None = None,
     ) -> Robot:
         """Build a user robot from URDF text (the chain root → ``tip``, ``locked`` joints held at the
-        given values) or a DH table; raises ModelError with a message."""
+        given values) or a DH table; raises ModelError with a message. The same definition gives the
+        same robot (and id)."""
         if (urdf is None) == (dh is None):
             raise ModelError("send exactly one of 'urdf' (URDF text) or 'dh' (a DH table)")
-        rid = "user-" + secrets.token_hex(6)
         if urdf is not None:
-            robot = robot_from_urdf(
-                rid, xml=urdf, package_dirs=[str(example_robot_data_share())], tip=tip, lock_joints=locked
+            pkg = package.Package(
+                "robot.urdf", urdf, {}, tip, {k: float(v) for k, v in (locked or {}).items()}
             )
-        elif tip is not None or locked:
+            return self.add_definition(package.urdf_definition(pkg))
+        if tip is not None or locked:
             raise ModelError("'tip' and 'locked' apply to a URDF only")
+        return self.add_definition({"kind": "dh", "dh": dh})
+
+    def add_package(
+        self,
+        files: dict[str, bytes],
+        *,
+        urdf_path: str | None = None,
+        tip: str | None = None,
+        locked: dict[str, float] | None = None,
+    ) -> Robot:
+        """A user robot from an upload's files (checked by :mod:`app.dynamics.package`)."""
+        pkg = package.collect(files, urdf_path=urdf_path, tip=tip, locked=locked)
+        definition = package.urdf_definition(pkg)
+        rid = package.definition_id(definition)
+        if self.store.get(rid) is None:
+            self.store.put_files(pkg.files)
+        return self.add_definition(definition)
+
+    def add_definition(self, definition: dict) -> Robot:
+        rid = package.definition_id(definition)
+        try:
+            return self.get(rid)
+        except UnknownRobot:
+            pass
+        robot = self._build(rid, definition)
+        self.store.put(rid, definition, robot.name)
+        return self._keep(robot)
+
+    def _build(self, rid: str, definition: dict) -> Robot:
+        if definition["kind"] == "dh":
+            robot = robot_from_dh(dict(definition["dh"]), robot_id=rid)
         else:
-            robot = robot_from_dh(dict(dh), robot_id=rid)
+            dirs = [str(example_robot_data_share())]
+            xml, warnings = definition["urdf"], []
+            if definition["files"]:
+                tree = self.store.tree(rid, definition["files"])
+                xml, warnings = package.prepared_urdf(definition, str(tree))
+                dirs.insert(0, str(tree))
+            robot = robot_from_urdf(
+                rid, xml=xml, package_dirs=dirs, tip=definition["tip"], lock_joints=definition["locked"]
+            )
+            robot.meta["warnings"] = warnings + list(robot.meta.get("warnings", []))
+            robot.meta["tips"] = package.tip_candidates(definition["urdf"])
         robot.meta["user"] = True
+        return robot
+
+    def _keep(self, robot: Robot) -> Robot:
         with self._lock:
-            self._user[rid] = robot
+            self._user[robot.id] = robot
+            self._user.move_to_end(robot.id)
+            self._building.pop(robot.id, None)
             while len(self._user) > self._max:
                 self._user.popitem(last=False)
         return robot
@@ -116,6 +194,8 @@ def robot_detail(robot: Robot) -> dict:
     )
     if robot.source == "urdf" and "tip" in robot.meta:
         out["chain"] = {"root": robot.meta["root"], "tip": robot.meta["tip"], "locked": robot.meta["locked"]}
+        if len(robot.meta.get("tips", ())) > 1:
+            out["chain"]["tips"] = list(robot.meta["tips"])
     for j, joint in zip(out["joints"], robot.joints, strict=True):
         j["velocity"] = joint.velocity
         j["effort"] = joint.effort

@@ -30,6 +30,7 @@ class ErrorDetail(BaseModel):
 def errors(*codes: int) -> dict[int | str, dict[str, Any]]:
     """The ``responses`` of a route that can fail with these status codes."""
     text = {
+        400: "the upload form cannot be read",
         404: "unknown robot, lesson, exercise or session",
         413: "request body too large",
         422: "the request or the state cannot be used (the message says which field and why)",
@@ -68,6 +69,17 @@ class ChainInfo(Out):
     root: str
     tip: str
     locked: dict[str, float]
+    tips: list[str] | None = Field(None, description="a tree's leaf links, each a possible tip")
+
+
+class CatalogEntry(Out):
+    """A robot of example-robot-data offered on the start page (loaded on first use by its id)."""
+
+    id: str
+    name: str
+    maker: str
+    dof: int
+    file: str
 
 
 class RobotDetail(RobotSummary):

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Depends, Path, Query, Request
-from fastapi.responses import PlainTextResponse
+from fastapi import APIRouter, Depends, HTTPException, Path, Query, Request
+from fastapi.responses import PlainTextResponse, Response
 
-from . import service
+from app.dynamics.catalog import catalog_list
+from app.dynamics.package import TooLarge
+
+from . import service, uploads
 from .registry import RobotRegistry, robot_detail, robot_summary
 from .responses import (
+    CatalogEntry,
     DynamicsResponse,
     ForwardResponse,
     RneaResponse,
@@ -17,7 +21,7 @@ from .responses import (
     RobotSummary,
     errors,
 )
-from .schemas import ForwardRequest, RobotCreate, StateRequest
+from .schemas import ForwardRequest, StateRequest
 from .state import State, parse_state
 
 router = APIRouter(prefix="/api/robots", tags=["robots"])
@@ -55,6 +59,15 @@ def list_robots(registry: Registry):
 
 
 @router.get(
+    "/catalog",
+    response_model=list[CatalogEntry],
+    summary="More robots: the arms example-robot-data ships (loaded on first use by their id)",
+)
+def robot_catalog():
+    return catalog_list()
+
+
+@router.get(
     "/{robot_id}",
     response_model=RobotDetail,
     response_model_exclude_unset=True,
@@ -70,12 +83,39 @@ def get_robot(robot_id: RobotId, registry: Registry):
     status_code=201,
     response_model=RobotDetail,
     response_model_exclude_unset=True,
-    responses=errors(413, 422),
-    summary="Add a robot from URDF text or a DH table",
+    responses=errors(400, 413, 422),
+    summary="Add a robot: URDF text or a DH table (JSON), or a description package (zip or a folder's files)",
+    openapi_extra=uploads.OPENAPI_BODY,
 )
-def add_robot(body: RobotCreate, registry: Registry):
-    robot = registry.add(urdf=body.urdf, dh=body.dh, tip=body.tip, locked=body.locked)
+async def add_robot(request: Request, registry: Registry):
+    """The same definition gives the same id (``user-`` + 12 hex digits of its SHA-256), on any server;
+    posting it again answers with the same robot. Uploads: docs/LAB_PROTOCOL.md, "User robots"."""
+    try:
+        robot = await uploads.robot_from_request(request, registry)
+    except TooLarge as exc:
+        raise HTTPException(413, str(exc)) from None
     return robot_detail(robot)
+
+
+@router.get(
+    "/{robot_id}/download",
+    response_class=Response,
+    responses={
+        **errors(404),
+        200: {
+            "content": {
+                "application/zip": {"schema": {"type": "string", "format": "binary"}},
+                "application/json": {"schema": {"type": "object", "description": '{"dh": …}'}},
+            }
+        },
+    },
+    summary="A user robot as one file: a zip (URDF, meshes, manifest) or its DH table as JSON",
+)
+def download_robot(robot_id: RobotId, registry: Registry):
+    content, media, filename = uploads.download(registry, robot_id)
+    return Response(
+        content, media_type=media, headers={"content-disposition": f'attachment; filename="{filename}"'}
+    )
 
 
 @router.post(

@@ -15,5 +15,8 @@ class Settings(BaseModel):
     max_body_bytes: int = 4_000_000
     max_sessions: int = 500
     max_user_robots: int = 200
+    #: where user robots last (app/api/store.py: SQLite + their files); None: a temporary folder removed
+    #: at exit (tests); ``python -m app serve`` uses ``--data DIR``, default the user's data folder
+    data_dir: str | None = None
     #: start the in-process viser server (tests of the pure HTTP API can switch it off)
     viewer: bool = True
