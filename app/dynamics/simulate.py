@@ -25,7 +25,9 @@ method, torque source, gravity or friction of a run in place: the clock and the 
 
 Units: θ in rad (revolute) or m (prismatic), θ̇ in rad/s or m/s, τ in N·m or N, energies in J,
 time in s; gravity is the gravitational acceleration in the root frame (m/s²), friction the
-diagonal of R (N·m·s/rad or N·s/m). Joint limits are not enforced (a free prismatic joint falls).
+diagonal of R (N·m·s/rad or N·s/m). Joint limits: ``limits`` (:mod:`.joint_stops`) "off" (default:
+a free prismatic joint falls), "stop" (end stops; the kinetic energy a stop takes is booked in
+friction_loss) or "wrap" (full-turn revolute angles wrapped, other joints stop).
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ from . import limits
 from .chain import Robot, frame_poses
 from .control import TorqueSource, ZeroTorque
 from .decomposition import Workspace, decompose_teaching, mass_matrix, workspace
+from .joint_stops import check_mode, enforce
 from .validate import SimulationError, StateError, check_vector
 
 Method = Literal["rk4", "semi-implicit-euler"]
@@ -59,6 +62,12 @@ def _check_dt(value) -> float:
         return limits.check_range("dt", value, limits.DT_MIN, limits.DT_MAX, "s")
     except StateError as exc:
         raise SimulationError(str(exc)) from None
+
+
+def _check_method(value) -> str:
+    if value not in METHODS:
+        raise SimulationError(f"method must be one of {METHODS}, got {value!r}")
+    return value
 
 
 def _friction(robot: Robot, friction) -> np.ndarray:
@@ -243,9 +252,13 @@ class Simulation:
         gravity: Sequence[float] | None = None,
         friction: Sequence[float] | None = None,
         dynamics: Dynamics = "pinocchio",
+        limits: str = "off",
     ):
         self.plant = Plant(robot, gravity=gravity, friction=friction, dynamics=dynamics)
         self._lock = threading.RLock()
+        self._limits = check_mode(limits)
+        self._revolute = np.array([j.type == "revolute" for j in robot.joints], dtype=bool)
+        self.at_limit = np.zeros(robot.dof, dtype=bool)  # the joints resting on an end stop now
         self.dt = dt
         self.method = method
         self.torque = torque or ZeroTorque()
@@ -272,9 +285,7 @@ class Simulation:
 
     @method.setter
     def method(self, value: str) -> None:
-        if value not in METHODS:
-            raise SimulationError(f"method must be one of {METHODS}, got {value!r}")
-        self._method = value
+        self._method = _check_method(value)
 
     @property
     def torque(self) -> TorqueSource:
@@ -295,6 +306,7 @@ class Simulation:
         torque: TorqueSource | None = None,
         gravity=KEEP,
         friction=KEEP,
+        limits: str | None = None,
     ) -> SimState:
         """Change settings of this run in place: the clock t, θ, θ̇ and the booked energies
         (friction_loss, work_in) go on from where they are. ``gravity`` (root frame, m/s²) and
@@ -304,11 +316,12 @@ class Simulation:
         The balance e_kin + e_pot + friction_loss − work_in stays constant across a change of dt,
         method, torque source or friction; a change of gravity changes e_pot (a new reference)."""
         new_dt = None if dt is None else _check_dt(dt)
-        if method is not None and method not in METHODS:
-            raise SimulationError(f"method must be one of {METHODS}, got {method!r}")
+        method = None if method is None else _check_method(method)
         if torque is not None and not callable(torque):
             raise SimulationError("a torque source must be callable as source(t, q, qd, plant)")
+        limits = None if limits is None else check_mode(limits)
         with self._lock:
+            self._limits = self._limits if limits is None else limits
             plant = self.plant
             if gravity is not KEEP or friction is not KEEP:
                 plant = Plant(
@@ -338,6 +351,7 @@ class Simulation:
             raise SimulationError(str(exc)) from None
         with self._lock:
             self._t, self._q, self._qd = 0.0, q.copy(), qd.copy()
+            self.at_limit = np.zeros(n, dtype=bool)
             self._loss = self._work = 0.0
             self._refresh()
             return self._state
@@ -401,9 +415,19 @@ class Simulation:
             self._work + h * float(tau @ qd_new),
         )
 
+    @property
+    def limits(self) -> str:
+        """What the run does at the joint limits: "off", "stop" or "wrap" (:mod:`.joint_stops`)."""
+        return self._limits
+
     def _commit(self, t, q, qd, loss, work) -> None:
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
             raise SimulationError(f"the state stopped being finite at t = {t:.6g} s; lower dt or the torques")
+        r = self.robot
+        stop = enforce(self._limits, r.lower, r.upper, self._revolute, q, qd)
+        if stop.changed_qd:  # an end stop took kinetic energy: book it as lost
+            loss += self.plant.kinetic_energy(stop.q, qd) - self.plant.kinetic_energy(stop.q, stop.qd)
+        q, qd, self.at_limit = stop.q, stop.qd, stop.at_limit
         self._t, self._q, self._qd, self._loss, self._work = t, q, qd, loss, work
 
     def step(self, steps: int = 1) -> SimState:
@@ -425,32 +449,15 @@ class Simulation:
         """Advance by ``duration`` s and return samples every ``every`` steps (the start included)."""
         total = round(float(duration) / self._dt)
         every = max(1, int(every))
-        ts, qs, qds, taus, ek, ep, loss, work = [], [], [], [], [], [], [], []
+        rows = []
         with self._lock:
             for k in range(total + 1):
                 if k % every == 0 or k == total:
-                    s = self._state
-                    e = self.energies()
-                    ts.append(s.t)
-                    qs.append(s.q)
-                    qds.append(s.qd)
-                    taus.append(s.tau)
-                    ek.append(e.kinetic)
-                    ep.append(e.potential)
-                    loss.append(e.friction_loss)
-                    work.append(e.work_in)
+                    s, e = self._state, self.energies()
+                    rows.append((s.t, s.q, s.qd, s.tau, e.kinetic, e.potential, e.friction_loss, e.work_in))
                 if k < total:
                     self.step(1)
-        return Trajectory(
-            np.array(ts),
-            np.array(qs),
-            np.array(qds),
-            np.array(taus),
-            np.array(ek),
-            np.array(ep),
-            np.array(loss),
-            np.array(work),
-        )
+        return Trajectory(*(np.array(col) for col in zip(*rows, strict=True)))
 
 
 def simulate(

@@ -3,10 +3,14 @@
 Actions: ``configure`` starts a new run (t = 0, energies 0) from its q, q̇; ``update`` changes settings
 of the current run in place (t, q, q̇, friction_loss and work_in go on; playing stays as it was);
 ``start``, ``pause``, ``reset`` (t = 0 at the given or the configured start), ``stop``. Bounds on dt and
-speed: :mod:`app.dynamics.limits`.
+speed: :mod:`app.dynamics.limits`. ``limits`` says what a joint does at its limits: ``"stop"`` (the
+default: an end stop; frames say which joints rest on one in ``at_limit``) or ``"wrap"`` (full-turn
+revolute angles wrapped, other joints stop), so the lab's state after a run is always inside the limits.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -21,7 +25,9 @@ from .base import Mode, error
 
 ACTIONS = ("configure", "update", "start", "pause", "reset", "stop")
 #: the settings ``update`` may change (any subset)
-UPDATABLE = ("source", "dt", "method", "speed", "gravity_on", "friction_on", "overlays")
+UPDATABLE = ("source", "dt", "method", "speed", "gravity_on", "friction_on", "overlays", "limits")
+#: what the lab offers at the joint limits (the core's "off" would leave the limits: not offered)
+LIMIT_MODES = ("stop", "wrap")
 
 
 def _source(msg: dict, dof: int):
@@ -32,6 +38,13 @@ def _source(msg: dict, dof: int):
     if not isinstance(params, dict):
         raise StateError("source.params must be an object")
     return torque_source(str(src.get("kind")), dof, **params)
+
+
+def _limits(msg: dict) -> str:
+    mode = msg.get("limits", "stop")
+    if mode not in LIMIT_MODES:
+        raise StateError(f"limits must be one of {LIMIT_MODES} (stop at the joint limits or wrap angles)")
+    return mode
 
 
 def _method(msg: dict) -> str:
@@ -47,6 +60,10 @@ class SimMode(Mode):
 
     kind = "sim"
     ordered = True
+    #: answered in the socket's bounded worker threads, never on the event loop (routes_sessions)
+    offload = True
+    #: steps integrated between two looks at the frame's CPU budget
+    CHUNK = 16
 
     def __init__(self, session):
         super().__init__(session)
@@ -100,6 +117,7 @@ class SimMode(Mode):
             torque=_source(msg, n),
             gravity=gravity,
             friction=friction,
+            limits=_limits(msg),
         )
         self.speed, self.gravity, self.friction, self.overlays = speed, gravity, friction, overlays
         self.playing = False
@@ -116,6 +134,8 @@ class SimMode(Mode):
             changes["method"] = _method(msg)
         if "source" in msg:
             changes["torque"] = _source(msg, s.robot.dof)
+        if "limits" in msg:
+            changes["limits"] = _limits(msg)
         speed = self.speed
         if "speed" in msg:
             speed = limits.check_range("speed", msg["speed"], limits.SPEED_MIN, limits.SPEED_MAX)
@@ -143,15 +163,29 @@ class SimMode(Mode):
         self.playing = False
 
     def tick(self, wall_seconds: float) -> dict | None:
-        """While playing: advance by ``speed × wall_seconds`` (at most MAX_FRAME_SECONDS of wall time)."""
+        """While playing: advance by ``speed × wall_seconds`` (at most MAX_FRAME_SECONDS of wall time and
+        MAX_FRAME_CPU_SECONDS of this thread's CPU: a costly run falls behind real time instead)."""
         if self.sim is None or not self.playing:
             return None
         try:
-            self.sim.advance(min(wall_seconds, limits.MAX_FRAME_SECONDS) * self.speed)
+            self.advance(min(wall_seconds, limits.MAX_FRAME_SECONDS) * self.speed)
             return {"type": "sim_frame", "playing": True, **self.frame()}
         except (SimulationError, FloatingPointError, ValueError) as exc:
             self.playing = False
             return {"type": "error", "seq": None, "detail": f"simulation stopped: {exc}"}
+
+    def advance(self, duration: float) -> int:
+        """Integrate ``duration`` s of simulated time, in chunks, until done or out of the frame's CPU
+        budget; returns the steps taken."""
+        steps = round(float(duration) / self.sim.dt)
+        t0, done = time.thread_time(), 0
+        while done < steps:
+            n = min(self.CHUNK, steps - done)
+            self.sim.step(n)
+            done += n
+            if time.thread_time() - t0 > limits.MAX_FRAME_CPU_SECONDS:
+                break
+        return done
 
     def frame(self) -> dict:
         """Time, state, the torque parts and the energies of the run; the 3D view shows its state."""
@@ -178,6 +212,8 @@ class SimMode(Mode):
             "qd": st.qd,
             "qdd": st.qdd,
             "tau_applied": st.tau,
+            "limits": self.sim.limits,
+            "at_limit": [bool(x) for x in self.sim.at_limit],
             "parts": {k: parts[k] for k in ("inertial", "coriolis", "gravity", "friction")},
             "energies": {
                 "kinetic": e.kinetic,

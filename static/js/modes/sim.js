@@ -15,6 +15,7 @@
 import { t, apply as applyI18n } from "../i18n.js";
 import { loadNotation } from "../notation.js";
 import { tex } from "../math.js";
+import { fmt } from "../format.js";
 import { registerStrings } from "./shared/strings.js";
 import { el, tr, ensureModesCss } from "./shared/dom.js";
 import { STRINGS } from "./sim/strings.js";
@@ -47,7 +48,7 @@ function sameArray(a, b) {
 }
 
 /** Which message field carries a setting of the page. */
-const FIELD = { kind: "source", speed: "speed", dt: "dt", method: "method", gravity_on: "gravity_on", friction_on: "friction_on" };
+const FIELD = { kind: "source", speed: "speed", dt: "dt", method: "method", limits: "limits", gravity_on: "gravity_on", friction_on: "friction_on" };
 
 class SimMode {
   constructor(api, panel, notation) {
@@ -176,11 +177,12 @@ class SimMode {
     this.energy.setContext({ conservative: this.conservative(), dt: s.dt });
   }
 
-  /** τ = 0 and no friction: the total e_kin + e_pot must stay constant. */
+  /** τ = 0, no friction and no end stop hit yet: the total e_kin + e_pot must stay constant (a stop
+   * takes kinetic energy, booked as lost: from then on the balance is what must stay flat). */
   conservative() {
     const s = this.settings;
     const R = this.robot.friction || [];
-    return s.kind === "zero" && (!s.friction_on || R.every((r) => r === 0));
+    return s.kind === "zero" && !this.stopSeen && (!s.friction_on || R.every((r) => r === 0));
   }
 
   setInvalid(key, text) {
@@ -281,6 +283,7 @@ class SimMode {
 
   clearRun() {
     this.last = null;
+    this.stopSeen = false;
     this.plots.clear();
     this.energy.rebase();
     this.showError(null);
@@ -353,6 +356,18 @@ class SimMode {
     }
   }
 
+  /** Which joints rest on an end stop: a visible badge beside the clock ("stop: joint 2"). */
+  showStops(atLimit) {
+    const joints = atLimit.flatMap((on, i) => (on ? [i + 1] : []));
+    if (joints.length && !this.stopSeen) {
+      this.stopSeen = true;
+      this.energy.setContext({ conservative: this.conservative(), dt: this.settings.dt });
+    }
+    this.stopEl.hidden = joints.length === 0;
+    this.stopEl.dataset.joints = joints.join(",");
+    this.stopEl.textContent = joints.length ? t("sim.stop.at", { joints: joints.join(", "), n: joints.length }) : "";
+  }
+
   /** A reply or frame of the server: plots, energy balance, clock; the sliders follow. */
   sample(msg, { reply }) {
     this.last = msg;
@@ -362,7 +377,8 @@ class SimMode {
     this.qdFromSim = msg.t > 0;
     this.api.showJoints(msg.q, msg.qd);
     this.tEl.dataset.value = String(msg.t);
-    this.tEl.textContent = `t = ${msg.t.toFixed(3)} s`;
+    this.tEl.textContent = `t = ${fmt(msg.t, 3)} s`;
+    this.showStops(msg.at_limit || []);
     if (reply && msg.playing === false && this.status === "playing") this.setStatus("paused");
   }
 }

@@ -8,10 +8,10 @@
 // ready | playing | paused | error), [data-sim="error"].
 
 import { t } from "../../i18n.js";
-import { parseNumber } from "../../format.js";
+import { localize, parseNumber } from "../../format.js";
 import { tex } from "../../math.js";
 import { el, tr } from "../shared/dom.js";
-import { SOURCES, SOURCE_TEX, METHODS, isControl, langTex, offered } from "./settings.js";
+import { SOURCES, SOURCE_TEX, METHODS, LIMIT_MODES, isControl, langTex, offered } from "./settings.js";
 
 const button = (action, icon, key, onclick, extra = {}) =>
   el("button", { type: "button", class: "btn", dataset: { simAction: action }, onclick, ...extra },
@@ -38,6 +38,13 @@ export function buildTransport(m) {
       type: "button", dataset: { method: k, i18n: `sim.method.${k}` }, "aria-pressed": String(k === s.method), text: t(`sim.method.${k}`),
       onclick: () => m.change({ method: k }),
     })));
+  m.limitsSeg = el("div", { class: "seg small", role: "group", dataset: { simSetting: "limits" } },
+    ...LIMIT_MODES.map((k) => el("button", {
+      type: "button", dataset: { limits: k, i18n: `sim.limits.${k}`, i18nTitle: `sim.limits.${k}_title` },
+      "aria-pressed": String(k === s.limits), text: t(`sim.limits.${k}`), title: t(`sim.limits.${k}_title`),
+      onclick: () => m.change({ limits: k }),
+    })));
+  m.stopEl = el("span", { class: "sim-stop", dataset: { sim: "stop" }, role: "status", hidden: true });
   const sw = (key, label) => {
     const input = el("input", { type: "checkbox", dataset: { simSetting: key } });
     input.checked = s[key];
@@ -50,9 +57,10 @@ export function buildTransport(m) {
   m.frictionSw = f;
   return el("div", { class: "sim-bar" },
     el("div", { class: "sim-transport" }, m.btnPlay, m.btnPause, m.btnReset),
-    el("div", { class: "sim-clock" }, m.tEl, m.statusEl),
+    el("div", { class: "sim-clock" }, m.tEl, m.statusEl, m.stopEl),
     field("sim.speed", m.speedSel), field("sim.dt", m.dtSel),
     el("div", { class: "sim-field" }, tr("span", "sim.method", t, { class: "sim-field-label" }), m.methodSeg),
+    el("div", { class: "sim-field" }, tr("span", "sim.limits", t, { class: "sim-field-label" }), m.limitsSeg),
     el("div", { class: "sim-switches" }, gLabel, fLabel));
 }
 
@@ -101,7 +109,7 @@ export function buildConstant(m) {
     const set = (v, from = null) => {
       s.tau[i] = v;
       if (from !== slider) slider.value = String(Math.max(-lim, Math.min(lim, v)));
-      if (from !== fieldEl) fieldEl.value = String(Number(v.toFixed(3)));
+      if (from !== fieldEl) fieldEl.value = localize(String(Number(v.toFixed(3))));
       fieldEl.classList.remove("invalid");
       if (from !== fieldEl) m.setInvalid(`tau:${i}`, null);
       m.laterSetting("tau", 120);
@@ -159,5 +167,6 @@ export function syncSource(m) {
 /** The pressed state of the integrator and joint buttons. */
 export function syncSeg(m, tauJoint) {
   for (const b of m.methodSeg.querySelectorAll("[data-method]")) b.setAttribute("aria-pressed", String(b.dataset.method === m.settings.method));
+  for (const b of m.limitsSeg.querySelectorAll("[data-limits]")) b.setAttribute("aria-pressed", String(b.dataset.limits === m.settings.limits));
   for (const b of m.jointSeg.querySelectorAll("[data-joint]")) b.setAttribute("aria-pressed", String(Number(b.dataset.joint) === tauJoint));
 }

@@ -1,6 +1,6 @@
 // The simulation's side of the protocol (docs/LAB_PROTOCOL.md, "Simulation mode"):
 //
-//   page → server  {type: "sim", action: "configure", q, qd, source: {kind, params}, dt, method, speed,
+//   page → server  {type: "sim", action: "configure", q, qd, source: {kind, params}, dt, method, limits, speed,
 //                   gravity_on, friction_on, overlays}: a new run (t = 0, energies 0), paused
 //                  {type: "sim", action: "update", <any of source, dt, method, speed, gravity_on,
 //                   friction_on, overlays>}: new settings for the current run; t, q, q̇ and the
@@ -84,6 +84,7 @@ export class SimRun {
       source: sourceMessage(settings),
       dt: settings.dt,
       method: settings.method,
+      limits: settings.limits,
       speed: settings.speed,
       gravity_on: settings.gravity_on,
       friction_on: settings.friction_on,

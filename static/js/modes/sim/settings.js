@@ -23,8 +23,10 @@ export const DEFAULT_GAINS = { pd: { kp: 50, kd: 10 }, "computed-torque": { kp: 
 export const SPEEDS = [0.1, 0.25, 0.5, 1, 2];
 /** Integration time steps in s; the smallest is the page's bound (0.5 ms). */
 export const DTS = [0.0005, 0.001, 0.002, 0.005];
-export const DEFAULTS = { dt: 0.001, speed: 1, method: "rk4", kind: "zero" };
+export const DEFAULTS = { dt: 0.001, speed: 1, method: "rk4", kind: "zero", limits: "stop" };
 export const METHODS = ["rk4", "semi-implicit-euler"];
+/** At the joint limits: an end stop, or revolute angles wrapped (app/dynamics/joint_stops.py). */
+export const LIMIT_MODES = ["stop", "wrap"];
 
 /** The time steps and speeds within the session's limits ({dt_min, dt_max, speed_min, speed_max}). */
 export function offered(limits) {
