@@ -44,7 +44,18 @@ class RobotCreate(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     urdf: Annotated[str, Field(max_length=2_000_000)] | None = None
-    dh: dict[str, Any] | None = None
+    dh: dict[str, Any] | None = Field(
+        None,
+        description=(
+            "a standard-DH table {name?, gravity?, motor?, links: [...], poses?}; each link: joint "
+            "(revolute|prismatic) or sigma (0|1), a, alpha (or alpha_deg), d, theta (or theta_deg), offset "
+            "(m, rad), lower/upper or qlim, velocity, effort, mass or m (kg), com or r (m, in {i}), inertia or "
+            "I about the centre of mass (kg·m²: 3×3, Ixx Iyy Izz, or Corke's Ixx Iyy Izz Ixy Iyz Ixz), "
+            "massless, friction (R_ii), motor {Jm, G, B, Tc} or Corke's Jm, G, B, Tc on the link "
+            "(reflected inertia Jm·G² and viscous B·G² are used; Coulomb Tc is not modelled); see "
+            "app/dynamics/dh.py"
+        ),
+    )
     tip: Annotated[str, Field(max_length=200)] | None = Field(
         None, description="URDF: the tip link of the chain (default: a tool-named link or the longest chain)"
     )
