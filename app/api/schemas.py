@@ -49,7 +49,8 @@ class RobotCreate(BaseModel):
         description=(
             "a standard-DH table {name?, gravity?, motor?, links: [...], poses?}; each link: joint "
             "(revolute|prismatic) or sigma (0|1), a, alpha (or alpha_deg), d, theta (or theta_deg), offset "
-            "(m, rad), lower/upper or qlim, velocity, effort, mass or m (kg), com or r (m, in {i}), inertia or "
+            "(m, rad), lower/upper or qlim, velocity, effort, mass or m (kg), com or r (m, in {i}), "
+            "inertia or "
             "I about the centre of mass (kg·m²: 3×3, Ixx Iyy Izz, or Corke's Ixx Iyy Izz Ixy Iyz Ixz), "
             "massless, friction (R_ii), motor {Jm, G, B, Tc} or Corke's Jm, G, B, Tc on the link "
             "(reflected inertia Jm·G² and viscous B·G² are used; Coulomb Tc is not modelled); see "
