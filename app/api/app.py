@@ -17,7 +17,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
-from . import routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
+from . import docs, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
 from .sessions import SessionManager
@@ -124,6 +124,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     app = FastAPI(
         title="RoboDyn Lab",
+        docs_url=None,  # /docs is app/api/docs.py: Swagger UI from static/vendor/, not a CDN
+        redoc_url=None,
         version="0.1.0",
         description="Dynamics of robot manipulators, live: τ = M(q)q̈ + n(q,q̇) + g(q) + Rq̇, "
         "the lecture's Newton–Euler with its trace, and the direct problem. SI units.",
@@ -159,6 +161,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         log.exception("unhandled error")
         return JSONResponse({"detail": "internal error; the server log has the details"}, 500)
 
+    app.include_router(docs.router)
     app.include_router(routes_robots.router)
     app.include_router(routes_sessions.router)
     app.include_router(routes_methods.router)
