@@ -97,7 +97,10 @@ async def robot_from_request(request: Request, registry: RobotRegistry) -> Robot
             tip, locked = fields.get("tip") or None, _locked(fields.get("locked"))
             if len(parts) == 1 and parts[0][0].lower().endswith(".json"):
                 return _json_job(registry, parts[0][1])()
-            if len(parts) == 1 and zipfile.is_zipfile(io.BytesIO(parts[0][1])):
+            single = len(parts) == 1
+            if single and (
+                parts[0][0].lower().endswith(".zip") or zipfile.is_zipfile(io.BytesIO(parts[0][1]))
+            ):
                 files = package.read_zip(parts[0][1])
             else:
                 files = package.read_files(parts)

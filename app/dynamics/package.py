@@ -362,7 +362,7 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str]]:
             faces[path] = triangle_count(path)
         except Exception as exc:  # trimesh raises many kinds for a broken file
             faces[path] = -1
-            unreadable.append(f"'{PurePosixPath(path).relative_to(tree)}' ({str(exc)[:80]})")
+            unreadable.append(f"{PurePosixPath(path).relative_to(tree)} ({str(exc)[:80]})")
     dropped_big: list[str] = []
     total = sum(faces[p] for _, _, p in visuals if faces[p] > 0)
     for path in sorted((p for p in faces if faces[p] > 0), key=lambda p: -faces[p]):
@@ -371,7 +371,7 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str]]:
         uses = sum(1 for _, _, p in visuals if p == path)
         total -= uses * faces[path]
         faces[path] = -2
-        dropped_big.append(f"'{PurePosixPath(path).relative_to(tree)}'")
+        dropped_big.append(str(PurePosixPath(path).relative_to(tree)))
     for link, el, path in visuals:
         if faces[path] < 0 and el in list(link):
             link.remove(el)
