@@ -127,6 +127,10 @@ PARTS: dict[str, Part] = {
 PART_ORDER: tuple[str, ...] = tuple(PARTS)
 #: The parts drawn when a lab opens.
 DEFAULT_PARTS: tuple[str, ...] = tuple(_DATA["default_parts"])
+#: Each part's dash pattern (on, off, … in units of arc length; () = solid): the second cue beside colour.
+DASHES: dict[str, tuple[float, ...]] = {
+    p["key"]: tuple(float(x) for x in p.get("dash", ())) for p in _DATA["parts"]
+}
 #: The joint variable: code name ``q``; symbol θ (revolute) / d (prismatic) as in the lecture.
 JOINT_VARIABLE: dict = _DATA["joint_variable"]
 

@@ -78,7 +78,7 @@ def test_arcs_lie_on_circles_about_the_joint_axes(robot_layout):
         values = {
             p: np.linspace(-1.0, 1.0, lay.n) * lay.torque_ref * (k + 1) / 3 for k, p in enumerate(PART_ORDER)
         }
-        arcs = ov.torque_arcs(lay, axes, values, PART_ORDER)
+        arcs = ov.torque_arcs(lay, axes, values, PART_ORDER, mode="common")
         rows = np.arange(len(PART_ORDER))
         segs = ov.arc_segments(lay, axes, arcs, rows).reshape(len(rows), lay.n, ov.SEGMENTS_PER_JOINT, 2, 3)
         for k in rows:
@@ -86,21 +86,28 @@ def test_arcs_lie_on_circles_about_the_joint_axes(robot_layout):
                 pts = segs[k, i, : ov.ARC_SEGMENTS].reshape(-1, 3) - axes.centre[i]
                 if np.allclose(pts, 0.0):  # too short to draw: collapsed onto the origin
                     continue
+                # the gaps of the part's dash pattern collapse onto the origin too; the dashes lie on
+                # the circle
+                drawn = np.linalg.norm(pts, axis=1) > 1e-12
+                assert drawn[0]  # every pattern starts with a dash
+                pts = pts[drawn]
                 np.testing.assert_allclose(np.linalg.norm(pts, axis=1), lay.radii[k], atol=1e-9)
                 np.testing.assert_allclose(pts @ axes.axis[i], 0.0, atol=1e-9)
                 # the arc starts at e1 and ends where the arrowhead sits, swept by the signed angle
                 np.testing.assert_allclose(pts[0], lay.radii[k] * axes.e1[i], atol=1e-9)
-                np.testing.assert_allclose(segs[k, i, ov.ARC_SEGMENTS - 1, 1], arcs.end[k, i], atol=1e-9)
+                if np.linalg.norm(segs[k, i, ov.ARC_SEGMENTS - 1, 1] - axes.centre[i]) > 1e-12:
+                    np.testing.assert_allclose(segs[k, i, ov.ARC_SEGMENTS - 1, 1], arcs.end[k, i], atol=1e-9)
                 d0, d1 = pts[0], arcs.end[k, i] - axes.centre[i]
                 swept = math.atan2(float(np.cross(d0, d1) @ axes.axis[i]), float(d0 @ d1))
                 assert swept == pytest.approx(math.remainder(arcs.angle[k, i], 2 * math.pi), abs=1e-9)
 
 
-def test_angle_is_pi_tau_over_tau_ref_and_saturates_at_330_degrees():
+def test_common_scale_quarter_turn_per_half_tau_ref_saturates_at_270_degrees_with_a_big_head():
     robot = builtin_robot("lecture-2link")
     lay = ov.OverlayLayout.from_robot(robot, torque_ref=10.0, force_ref=5.0)
     axes = ov.joint_axes(lay, *poses(robot, [0.3, 0.4]))
-    arcs = ov.torque_arcs(lay, axes, {"gravity": np.array([5.0, -40.0])}, {"gravity"})
+    arcs = ov.torque_arcs(lay, axes, {"gravity": np.array([5.0, -40.0])}, {"gravity"}, mode="common")
+    assert ov.MAX_ANGLE < 1.6 * math.pi  # never (nearly) a full circle
     k = PART_ORDER.index("gravity")
     assert arcs.angle[k, 0] == pytest.approx(math.pi / 2)
     assert arcs.angle[k, 1] == pytest.approx(-ov.MAX_ANGLE)
@@ -113,8 +120,10 @@ def test_angle_is_pi_tau_over_tau_ref_and_saturates_at_330_degrees():
     # the parts not given are hidden, their heads scaled to zero; shown heads in steps of 1/8
     assert arcs.visible.tolist() == [p == "gravity" for p in PART_ORDER]
     assert not arcs.head_scale[arcs.visible == 0].any()
-    np.testing.assert_allclose(arcs.head_scale * 8, np.round(arcs.head_scale * 8))
-    assert arcs.head_scale[k].tolist() == [1.0, 1.0]
+    np.testing.assert_allclose(
+        arcs.head_scale[arcs.saturated == 0] * 8, np.round(arcs.head_scale[arcs.saturated == 0] * 8)
+    )
+    assert arcs.head_scale[k].tolist() == [1.0, ov.SATURATED_HEAD]  # the saturated head: marked larger
 
 
 def test_prismatic_arrow_runs_along_the_axis_and_saturates():
@@ -122,8 +131,8 @@ def test_prismatic_arrow_runs_along_the_axis_and_saturates():
     lay = ov.OverlayLayout.from_robot(robot)
     q = [0.3, 0.25, -0.4]
     axes = ov.joint_axes(lay, *poses(robot, q))
-    f = np.array([0.0, 0.5 * lay.force_ref, 0.0])
-    arcs = ov.torque_arcs(lay, axes, {"total": f, "tool": -10 * f}, {"total", "tool"})
+    f = np.array([0.0, 0.5 * ov.nice_ceil(lay.force_ref), 0.0])  # half the common scale
+    arcs = ov.torque_arcs(lay, axes, {"total": f, "tool": -10 * f}, {"total", "tool"}, mode="common")
     k, j = PART_ORDER.index("total"), 1
     assert arcs.length[k, j] == pytest.approx(0.5 * lay.prismatic_ref_length)
     start = axes.centre[j] + lay.radii[k] * axes.e1[j]
@@ -207,3 +216,100 @@ def test_quaternions_and_arrows():
     # a hint nearly along the axis is skipped (then e_x); a good one is projected and normalised
     np.testing.assert_allclose(ov.perpendicular(axis, [np.array([0.1, 0.0, 5.0])]), [1.0, 0.0, 0.0])
     np.testing.assert_allclose(ov.perpendicular(axis, [np.array([0.0, 2.0, 1.0])]), [0.0, 1.0, 0.0])
+
+
+def test_part_scales_make_every_non_zero_part_readable():
+    """Coriolis 0.8 N·m and friction 0.2 N·m beside 19 N·m of gravity (the issue's case): with one scale
+    per part each part's largest value sweeps 96° … 240°, and no non-zero value draws less than 1.5
+    arrowheads of arc; the common scale keeps their proportions."""
+    robot = builtin_robot("lecture-2link")
+    lay = ov.OverlayLayout.from_robot(robot)
+    axes = ov.joint_axes(lay, *poses(robot, [0.3, 0.4]))
+    values = {
+        "total": np.array([20.0, 6.0]),
+        "gravity": np.array([19.0, 5.0]),
+        "coriolis": np.array([0.8, -0.05]),
+        "friction": np.array([0.2, 0.01]),
+        "inertial": np.array([0.0, 0.0]),
+    }
+    arcs = ov.torque_arcs(lay, axes, values, values)
+    for part, v in values.items():
+        k = PART_ORDER.index(part)
+        scale = arcs.scales.torque[k]
+        if not np.any(v):
+            assert not arcs.angle[k].any()  # nothing drawn for zeros
+            continue
+        top = np.abs(arcs.angle[k]).max()
+        assert math.radians(96) - 1e-9 <= top <= ov.AUTO_ANGLE + 1e-9, (part, math.degrees(top))
+        assert scale == ov.nice_ceil(np.abs(v).max() * ov.QUARTER / ov.AUTO_ANGLE)
+        drawn = np.abs(arcs.angle[k]) * lay.radii[k]
+        assert np.all(drawn[v != 0] >= 1.5 * lay.head_length - 1e-12), part
+        assert not arcs.saturated[k].any()
+    rows = ov.arc_rows(lay, axes, arcs)
+    assert rows["coriolis"][0]["scale"] == ov.nice_ceil(0.8 * 90 / 240)
+    common = ov.torque_arcs(lay, axes, values, values, mode="common")
+    kc, kg = PART_ORDER.index("coriolis"), PART_ORDER.index("gravity")
+    assert common.angle[kc, 0] / common.angle[kg, 0] == pytest.approx(0.8 / 19.0)
+    assert len(set(common.scales.torque.tolist())) == 1
+    with pytest.raises(ValueError, match="scale mode"):
+        ov.torque_arcs(lay, axes, values, values, mode="log")
+
+
+def test_dash_patterns_differ_per_part_and_leave_gaps():
+    robot = builtin_robot("lecture-2link")
+    lay = ov.OverlayLayout.from_robot(robot)
+    patterns = [tuple(ov.DASHES[p]) for p in PART_ORDER]
+    solid = [p for p in PART_ORDER if not ov.DASHES[p]]
+    assert set(solid) <= {"total", "gravity"}  # the total is told apart by its width and black
+    assert len({x for x in patterns if x}) == len([x for x in patterns if x])  # dashed ones all differ
+    rows = np.arange(len(PART_ORDER))
+    drawn = np.full((len(rows), lay.n), 0.6 * lay.size)
+    on = ov.dash_on(lay, rows, drawn)
+    for k, part in enumerate(PART_ORDER):
+        if ov.DASHES[part]:
+            assert 0.3 < on[k].mean() < 0.9, part
+        else:
+            assert on[k].all()
+
+
+def _cvd_lab(hex_colour: str, kind: str) -> np.ndarray:
+    """CIE L*a*b* of a colour as seen with full protanopia/deuteranopia/tritanopia (Machado et al. 2009)."""
+    M = {
+        "normal": np.eye(3),
+        "protan": [
+            [0.152286, 1.052583, -0.204868],
+            [0.114503, 0.786281, 0.099216],
+            [-0.003882, -0.048116, 1.051998],
+        ],
+        "deutan": [
+            [0.367322, 0.860646, -0.227968],
+            [0.280085, 0.672501, 0.047413],
+            [-0.011820, 0.042940, 0.968881],
+        ],
+        "tritan": [
+            [1.255528, -0.076749, -0.178779],
+            [-0.078411, 0.930809, 0.147602],
+            [0.004733, 0.691367, 0.303900],
+        ],
+    }[kind]
+    c = np.array([int(hex_colour[i : i + 2], 16) / 255 for i in (1, 3, 5)])
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    lin = np.clip(np.asarray(M) @ lin, 0.0, 1.0)
+    xyz = np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722], [0.0193, 0.1192, 0.9505]]) @ lin
+    t = xyz / np.array([0.95047, 1.0, 1.08883])
+    f = np.where(t > 0.008856, np.cbrt(t), 7.787 * t + 16 / 116)
+    return np.array([116 * f[1] - 16, 500 * (f[0] - f[1]), 200 * (f[1] - f[2])])
+
+
+@pytest.mark.parametrize("kind", ["normal", "protan", "deutan", "tritan"])
+def test_part_colours_stay_apart_for_colour_blind_viewers(kind):
+    """Every pair of part colours differs by ΔE*76 ≥ 15 also under full dichromacy (the old palette
+    had 4.6 for Coriolis/gravity with protanopia and 7.3 for gravity/friction with deuteranopia)."""
+    colours = {p: PARTS[p].colour for p in PART_ORDER}
+    labs = {p: _cvd_lab(c, kind) for p, c in colours.items()}
+    worst = min(
+        (float(np.linalg.norm(labs[a] - labs[b])), a, b)
+        for i, a in enumerate(PART_ORDER)
+        for b in PART_ORDER[i + 1 :]
+    )
+    assert worst[0] >= 15.0, worst

@@ -18,9 +18,10 @@ from app.dynamics.chain import frame_poses
 from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
 from app.notation import NOTATION_JSON, PART_ORDER
+from app.viewer import camera as cam
 from app.viewer.colors import PART_COLORS
 from app.viewer.geometry import robot_pieces
-from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX
+from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX, SATURATED_HEAD, nice_ceil
 from app.viewer.scene import RobotScene
 
 from .viewer_robots import ROBOTS, rpr_robot
@@ -103,6 +104,8 @@ def test_arcs_sit_on_the_joint_axes(robot_scene):
 
 def test_revolute_arc_angle_is_signed_and_proportional(robot_scene):
     robot, scene = robot_scene
+    scene.set_scale_mode("common")  # one scale: arcs proportional to the values
+    scale = nice_ceil(0.5 * scene.torque_ref)  # N·m per quarter turn
     q, qd, qdd = random_state(robot, 7)
     tau = all_parts(robot, q, qd, qdd)["total"]
     rev = [i for i, j in enumerate(robot.joints) if j.type == "revolute"]
@@ -116,7 +119,8 @@ def test_revolute_arc_angle_is_signed_and_proportional(robot_scene):
         angles.append(np.array([rows[i]["angle"] for i in rev]))
         for i in rev:
             row = rows[i]
-            assert row["angle"] == pytest.approx(math.pi * factor * tau[i] / scene.torque_ref)
+            assert row["scale"] == scale
+            assert row["angle"] == pytest.approx(0.5 * math.pi * factor * tau[i] / scale)
             assert not row["saturated"]
             # the drawn end point: on the circle, turned from the start by the angle (right-hand rule)
             c, a, d0 = (np.asarray(row[k]) for k in ("centre", "axis", "start_direction"))
@@ -126,10 +130,12 @@ def test_revolute_arc_angle_is_signed_and_proportional(robot_scene):
             assert signed_angle(d0, r_end / row["radius"], a) == pytest.approx(row["angle"], abs=1e-9)
     np.testing.assert_allclose(angles[1], 2.0 * angles[0])
     assert angles[0][0] < 0
+    scene.set_scale_mode("part")
 
 
-def test_revolute_arc_saturates_near_330_degrees(robot_scene):
+def test_revolute_arc_saturates_at_270_degrees_with_a_marked_head(robot_scene):
     robot, scene = robot_scene
+    scene.set_scale_mode("common")
     rev = [i for i, j in enumerate(robot.joints) if j.type == "revolute"]
     q = random_state(robot, 3)[0]
     tau = np.zeros(robot.dof)
@@ -139,14 +145,19 @@ def test_revolute_arc_saturates_near_330_degrees(robot_scene):
     rows = scene.snapshot()["parts"]["gravity"]
     for i in rev:
         assert abs(rows[i]["angle"]) == pytest.approx(MAX_ANGLE)
-        assert math.degrees(abs(rows[i]["angle"])) == pytest.approx(330.0)
-        assert rows[i]["saturated"]
+        assert math.degrees(abs(rows[i]["angle"])) == pytest.approx(270.0)
+        assert rows[i]["saturated"] and rows[i]["head_scale"] == SATURATED_HEAD
     assert rows[rev[0]]["angle"] < 0
+    scene.set_scale_mode("part")  # each part its own scale: never saturated
+    scene.update(q, {"gravity": tau}, {"parts": ["gravity"]})
+    rows = scene.snapshot()["parts"]["gravity"]
+    assert not any(rows[i]["saturated"] for i in rev)
+    assert max(abs(rows[i]["angle"]) for i in rev) <= math.radians(240.0) + 1e-9
 
 
 def test_prismatic_arrow_runs_along_the_axis(server):
     robot = rpr_robot()
-    scene = RobotScene(server.scene, robot, root="/test/prismatic")
+    scene = RobotScene(server.scene, robot, root="/test/prismatic", scale="common")
     try:
         q = np.array([0.3, 0.25, -0.4])
         f = np.array([0.0, 0.3 * scene.force_ref, 0.0])
@@ -154,7 +165,7 @@ def test_prismatic_arrow_runs_along_the_axis(server):
             scene.update(q, {"inertial": factor * f}, {"parts": ["inertial"]})
             row = scene.snapshot()["parts"]["inertial"][1]
             assert row["type"] == "prismatic" and "angle" not in row
-            expected = scene.prismatic_ref_length * factor * f[1] / scene.force_ref
+            expected = scene.prismatic_ref_length * factor * f[1] / nice_ceil(scene.force_ref)
             assert row["length"] == pytest.approx(expected)
             start = np.asarray(row["centre"]) + row["radius"] * np.asarray(row["start_direction"])
             np.testing.assert_allclose(
@@ -337,3 +348,69 @@ def test_dh_shapes_hang_on_the_right_joints():
         )
     radii = [by_name[f"com{i}"].mesh.extents[0] for i in (1, 2, 3)]
     assert radii[0] > radii[1] > radii[2]  # masses 2, 1, 0.5 kg
+
+
+# ---------------------------------------------------------------------------------------- camera
+
+
+def _project(points, view, fov, aspect):
+    """Pinhole image coordinates in −1 … 1 (x right, y up) of ``points`` seen from ``view``."""
+    f = np.asarray(view["look_at"]) - np.asarray(view["position"])
+    f /= np.linalg.norm(f)
+    r = np.cross(f, view["up"])
+    r /= np.linalg.norm(r)
+    u = np.cross(r, f)
+    rel = np.asarray(points) - view["position"]
+    z = rel @ f
+    assert np.all(z > 0), "a point behind the camera"
+    t = math.tan(0.5 * fov)
+    return (rel @ r) / z / (t * aspect), (rel @ u) / z / t
+
+
+@pytest.mark.parametrize("robot_id", sorted(p.name for p in (NOTATION_JSON.parents[1] / "robots").iterdir()))
+@pytest.mark.parametrize("pane", [(1460, 670), (1010, 470)])
+def test_every_preset_frames_the_robot_as_drawn(server, robot_id, pane):
+    """The robot's drawn extent (its pieces' boxes) lies inside the image and, in the default view,
+    spans at least half of the pane's height (the panes of the lab at 1920×1080 and 1366×768)."""
+    robot = builtin_robot(robot_id)
+    scene = RobotScene(server.scene, robot, root=f"/test/cam/{robot_id}")
+    try:
+        pts = scene.extent_points()
+        aspect, fov = pane[0] / pane[1], math.radians(50.0)
+        for preset in cam.PRESETS:
+            view = cam.view_for(robot, preset, pts, fov, aspect)
+            x, y = _project(pts, view, fov, aspect)
+            assert np.abs(x).max() <= cam.FILL + 1e-6 and np.abs(y).max() <= cam.FILL + 1e-6, preset
+            # one side binds (seen edge-on, a planar arm's near end looms large: not always centred)
+            assert max(np.abs(x).max(), np.abs(y).max()) >= cam.FILL - 0.02, preset
+            if preset == cam.DEFAULT_PRESET:
+                assert np.ptp(y) / 2 >= 0.75, f"{robot_id}: {np.ptp(y) / 2:.2f} of the height"
+    finally:
+        scene.remove()
+
+
+def test_planar_robots_open_tilted_so_that_z_vectors_show():
+    """lecture-2link's ω, ω̇, n, τ lie along z_0 (the plane's normal): in the default view that axis
+    makes at least 45° with the line of sight (its arrows show at ≥ 70 % of their length)."""
+    robot = builtin_robot("lecture-2link")
+    assert cam.is_planar(robot) and not cam.is_planar(builtin_robot("panda"))
+    d, _ = cam.preset_direction(robot, cam.DEFAULT_PRESET)
+    z0 = np.array([0.0, 0.0, 1.0])
+    assert np.linalg.norm(np.cross(z0, d)) >= math.sin(math.radians(45.0))
+    front, _ = cam.preset_direction(robot, "front")
+    assert abs(front @ z0) > 0.99  # "front" is square-on
+
+
+def test_camera_specs_are_checked():
+    assert cam.parse_view("top") == "top" and cam.parse_view("fit") == cam.DEFAULT_PRESET
+    view = cam.parse_view({"position": [1, 2, 3], "look_at": [0, 0, 0], "up": [0, 0, 2]})
+    assert view["up"].tolist() == [0.0, 0.0, 1.0]
+    for bad, msg in (
+        ("diagonal", "unknown camera preset"),
+        ({"position": [1, 2], "look_at": [0, 0, 0]}, "camera.position"),
+        ({"position": [0, 0, 0], "look_at": [0, 0, 0]}, "coincide"),
+        ({"position": [1, 0, 0], "look_at": [0, 0, float("nan")]}, "camera.look_at"),
+        (3, "expected a preset"),
+    ):
+        with pytest.raises(ValueError, match=msg):
+            cam.parse_view(bad)

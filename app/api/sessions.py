@@ -42,6 +42,9 @@ class Session:
         self.touched = time.monotonic()
         self.connections = 0
         self.modes: dict[str, Mode] = {kind: cls(self) for kind, cls in MODES.items()}
+        #: the 3D view's camera (a preset name or {position, look_at, up}) and arc scale mode, kept across
+        #: viewer reconnects (set by /api/sessions/{sid}/view, app/api/viewer_host.py)
+        self.view: dict = {"camera": None, "scale": "part", "aspect": None}
 
     def handle(self, kind: str, msg: dict) -> dict:
         """Answer one websocket message of type ``kind`` with its mode; returns the reply."""
@@ -75,12 +78,12 @@ class Session:
                 client.gui.main_panel.minimize()  # the lab page has its own controls
             except Exception:  # pragma: no cover - cosmetic
                 log.debug("configure_theme failed", exc_info=True)
-            self.scene = RobotScene(client.scene, self.robot)
+            self.scene = RobotScene(client.scene, self.robot, scale=self.view["scale"])
         self.render()
         for mode in self.modes.values():  # e.g. a deep link into the stepper: its arrows too
             mode.redraw()
         try:
-            if not apply_view(client, self.robot):
+            if not apply_view(client, self.robot, self.view["camera"], self.scene.extent_points()):
                 log.warning("viewer camera of session %s: the client did not report its camera", self.sid)
         except Exception:  # the client may have gone; the view is cosmetic
             log.debug("camera setup failed", exc_info=True)

@@ -4,6 +4,13 @@ viser listens on 127.0.0.1 on a free port only; browsers reach it through ``/vis
 the proxy checks the Origin header, passes the ``viser-v<version>`` subprotocol through, and drops
 the client's share-URL requests (they would open a public tunnel). The session id travels in the
 websocket path, and on connect the viser client is attached to that session's scene.
+
+The client page is viser's own, with :data:`CHROME_CSS` added: the lab has its own controls, so viser's
+chrome (its control panel with "Connected", "Dev Settings" and the socket URL, and its notifications
+such as "Software WebGL rendering detected") is hidden; it is English only and shows the session id.
+
+``/api/sessions/{sid}/view`` (GET, POST) reads and sets the view: the camera (a preset that frames the
+robot, or an explicit one) and the arcs' scale mode (docs/LAB_PROTOCOL.md, "The 3D view").
 """
 
 from __future__ import annotations
@@ -19,12 +26,24 @@ import anyio
 import msgspec
 import viser
 import websockets
-from fastapi import APIRouter, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import HTMLResponse, JSONResponse
+from pydantic import BaseModel, ConfigDict
+
+from app.viewer import camera as cam
+from app.viewer.overlays import SCALE_MODES
 
 from .sessions import SessionManager
 
 log = logging.getLogger("robodyn.viewer")
+
+#: added to viser's client page: its chrome out of sight (the lab page has its own controls and status)
+CHROME_CSS = """<style id="robodyn-viewer">
+.mantine-Notifications-root, [data-floating-window], [data-testid="floating-panel"] {
+  display: none !important;
+}
+html, body { background: #ffffff; }
+</style>"""
 
 #: client → server message types that must never reach viser (public share tunnel)
 BLOCKED_MESSAGES = {"ShareUrlRequest", "ShareUrlDisconnect"}
@@ -67,7 +86,8 @@ class ViewerHost:
 
     def index_html(self) -> str:
         if self._index_html is None:
-            self._index_html = (files("viser") / "client" / "build" / "index.html").read_text()
+            page = (files("viser") / "client" / "build" / "index.html").read_text()
+            self._index_html = page.replace("</head>", CHROME_CSS + "</head>", 1)
         return self._index_html
 
     def _session_of(self, client) -> str | None:
@@ -83,14 +103,73 @@ class ViewerHost:
             log.info("viser client %s without a session (%s)", client.client_id, sid)
             return
         client._robodyn_session = sid
+        client.camera.on_update(lambda camera: self._camera_moved(session, client))
         # building meshes takes a moment; keep viser's event loop free
         threading.Thread(target=session.attach, args=(client,), daemon=True).start()
+
+    def _camera_moved(self, session, client) -> None:
+        """The pane changed its aspect ratio (e.g. presentation mode): frame the preset again."""
+        view = session.view
+        aspect, shown = float(client.camera.aspect), view.get("aspect")
+        if session.client is not client or not isinstance(view.get("camera") or "iso", str) or not shown:
+            return
+        if abs(aspect - shown) > 0.03 * shown:
+            threading.Thread(target=frame_view, args=(session,), daemon=True).start()
 
     def _on_disconnect(self, client) -> None:
         sid = getattr(client, "_robodyn_session", None)
         session = self.sessions.get(sid) if sid else None
         if session is not None:
             session.detach(client)
+
+
+def frame_view(session) -> dict | None:
+    """Point the session's viewer camera as ``session.view["camera"]`` says (a preset framed on the
+    robot as drawn now, or an explicit view); returns the client's camera, None without a viewer."""
+    with session.lock:
+        client, scene = session.client, session.scene
+        if client is None or scene is None:
+            return None
+        points = scene.extent_points()
+    cam.apply_view(client, session.robot, session.view["camera"], points)
+    session.view["aspect"] = float(client.camera.aspect)
+    return cam.client_view(client)
+
+
+class ViewRequest(BaseModel):
+    """``camera``: a preset (iso, front, side, top), "fit" (the current preset framed again) or
+    {position, look_at, up} (root frame, m); ``scale``: "part" or "common"."""
+
+    model_config = ConfigDict(extra="forbid")
+    camera: str | dict[str, list[float]] | None = None
+    scale: str | None = None
+
+
+def view_info(session) -> dict:
+    """The view of a session: camera as set and as the client reports it, scale mode and scales."""
+    spec = session.view["camera"]
+    client = session.client
+    out = {
+        "preset": spec if isinstance(spec, str) or spec is None else None,
+        "camera": spec if isinstance(spec, dict) else None,
+        "scale": session.view["scale"],
+        "presets": list(cam.PRESETS),
+        "client": None,
+        "scales": None,
+    }
+    if out["preset"] is None and out["camera"] is None:
+        out["preset"] = cam.DEFAULT_PRESET
+    if client is not None:
+        try:
+            out["client"] = cam.client_view(client)
+        except Exception:  # the client has not reported its camera yet
+            out["client"] = None
+    scene = session.scene
+    if scene is not None and scene._arcs is not None:
+        from app.viewer.overlays import scale_rows
+
+        out["scales"] = scale_rows(scene._arcs[1])
+    return out
 
 
 def origin_allowed(headers, allowed: list[str]) -> bool:
@@ -110,18 +189,80 @@ def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
     def viewer_page(sid: str, request: Request):
         if host.server is None:
             return JSONResponse({"detail": "the 3D viewer is switched off on this server"}, 503)
-        if host.sessions.get(sid) is None:
+        session = host.sessions.get(sid)
+        if session is None:
             return JSONResponse({"detail": f"unknown session '{sid}'"}, 404)
+        if not session.token_ok(request.query_params.get("token")):
+            return JSONResponse(
+                {"detail": "this session's viewer needs its token (the session's viewer URL)"}, 403
+            )
         return HTMLResponse(host.index_html())
+
+    def session_or_404(sid: str, request: Request):
+        """The session, if the request carries its token (?token=, as the session's viewer URL)."""
+        s = host.sessions.get(sid)
+        if s is None:
+            raise HTTPException(404, f"unknown session '{sid}'")
+        if not s.token_ok(request.query_params.get("token")):
+            raise HTTPException(403, "this session's view needs its token (the session's viewer URL)")
+        return s
+
+    @router.get("/api/sessions/{sid}/view")
+    def get_view(sid: str, request: Request):
+        return view_info(session_or_404(sid, request))
+
+    @router.post("/api/sessions/{sid}/view")
+    def set_view(sid: str, body: ViewRequest, request: Request):
+        s = session_or_404(sid, request)
+        if body.scale is not None and body.scale not in SCALE_MODES:
+            raise HTTPException(422, f"scale must be one of {list(SCALE_MODES)}, not {body.scale!r}")
+        spec = s.view["camera"]
+        if body.camera is not None:
+            try:
+                parsed = cam.parse_view(body.camera)
+            except ValueError as exc:
+                raise HTTPException(422, str(exc)) from None
+            if body.camera == "fit":
+                parsed = spec if isinstance(spec, str) else cam.DEFAULT_PRESET
+            spec = parsed if isinstance(parsed, str) else {k: v.tolist() for k, v in parsed.items()}
+        s.view["camera"] = spec
+        if body.scale is not None and body.scale != s.view["scale"]:
+            s.view["scale"] = body.scale
+            with s.lock:
+                if s.scene is not None and s.client is not None:
+                    with s.client.atomic():
+                        s.scene.set_scale_mode(body.scale)
+                    s.client.flush()
+        if body.camera is not None:
+            try:
+                frame_view(s)
+            except Exception:  # the viewer went away meanwhile; the setting stays for its next connect
+                log.debug("camera update failed", exc_info=True)
+        return view_info(s)
 
     @router.websocket("/viser/s/{sid}")
     async def viewer_socket(ws: WebSocket, sid: str):
-        if host.server is None or host.sessions.get(sid) is None:
+        session = host.sessions.get(sid) if host.server is not None else None
+        if session is None:
             await ws.close(code=4404, reason="unknown session")
             return
         if not origin_allowed(ws.headers, allowed_origins):
             await ws.close(code=4403, reason="origin not allowed")
             return
+        # the viewer's page passes its URL's query (?token=…) on to this socket
+        if not session.token_ok(ws.query_params.get("token")):
+            await ws.close(code=4403, reason="this session's viewer needs its token")
+            return
+        if session.viewers > 0:  # no takeover: the owner's viewer keeps its updates
+            await ws.close(code=4409, reason="this session's viewer is already open")
+            return
+        session.viewers += 1
+        try:
+            await _relay(ws, sid, session)
+        finally:
+            session.viewers -= 1
+
+    async def _relay(ws: WebSocket, sid: str, session) -> None:
         requested = ws.scope.get("subprotocols") or []
         proto = next((p for p in requested if p.startswith("viser-v")), None)
         try:

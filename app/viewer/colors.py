@@ -4,7 +4,7 @@
 colour as the table's hex string and as an RGB tuple with channels in 0 … 1 (viser's float colours).
 
 >>> PART_COLORS["gravity"].hex, PART_COLORS["gravity"].rgb
-('#2ca02c', (0.17254901960784313, 0.6274509803921569, 0.17254901960784313))
+('#009e73', (0.0, 0.6196078431372549, 0.45098039215686275))
 >>> to_rgb("#ff0000"), to_rgb((0, 128, 255)), to_rgb("gravity") == PART_COLORS["gravity"].rgb
 ((1.0, 0.0, 0.0), (0.0, 0.5019607843137255, 1.0), True)
 """

@@ -8,15 +8,25 @@ joint frame, the node the piece hangs on). Torques are N·m (revolute joints), f
 Torque overlays (lecture eq. 8.1 parts):
 
 * revolute joint i: an arc about the joint axis, centred at the origin of frame {i-1}, starting at the
-  direction of x_i (projected into the plane normal to the axis); swept angle = π·τ/τ_ref (rad), signed
-  by the right-hand rule about the axis, saturated at :data:`MAX_ANGLE` = 330° (two ticks before the
-  arrowhead mark it);
+  direction of x_i (projected into the plane normal to the axis); swept angle = 90°·τ/s_τ (s_τ: the
+  part's scale, N·m per quarter turn), signed by the right-hand rule about the axis, saturated at
+  :data:`MAX_ANGLE` = 270° (never a full circle: a saturated arc ends in an enlarged arrowhead with two
+  ticks before it);
 * prismatic joint i: an arrow parallel to the axis, starting next to the origin of frame {i-1};
-  length = ℓ_ref·f/f_ref (ℓ_ref = 0.2·size, m), saturated at :data:`PRISMATIC_MAX`·ℓ_ref, ticks likewise;
-* each part has its own radius (the total outermost), the same for every joint.
+  length = ℓ_ref·f/s_f (ℓ_ref = 0.2·size, m; s_f: N per ℓ_ref), saturated at :data:`PRISMATIC_MAX`·ℓ_ref;
+* each part has its own radius (the total outermost), the same for every joint, and its own dash
+  pattern (notation.json ``dash``, in units of :data:`DASH_UNIT`·size of arc length): with the
+  colour-blind-safe colours a second cue that tells the parts apart.
 
-τ_ref (f_ref) is the largest gravity torque (force) of the robot over its named poses and a few seeded
-random ones (:func:`torque_references`), so that the heaviest static load sweeps half a turn.
+Scales (:func:`part_scales`), switchable per scene:
+
+* ``"part"`` (default): each part its own scale, the smallest 1-2-5 number with which the part's largest
+  |value| sweeps at most :data:`AUTO_ANGLE` = 240° (so at least 96°): Coriolis 0.8 N·m next to 19 N·m
+  of gravity is as readable as the gravity; non-zero values below that get at least the arc of
+  1.5 arrowheads (:func:`min_angles`), so that no non-zero part vanishes;
+* ``"common"``: one scale for all parts, from τ_ref (f_ref), the largest gravity torque (force) of the
+  robot over its named poses and a few seeded random poses (:func:`torque_references`): the heaviest
+  static load sweeps about half a turn; parts compare by arc length, and the legend shows the scale bar.
 
 Use: ``layout = OverlayLayout.from_robot(robot)`` once; per state, with pinocchio's joint poses oMi as
 ``R`` (n+1, 3, 3) and ``t`` (n+1, 3): ``axes = joint_axes(layout, R, t)``,
@@ -24,8 +34,10 @@ Use: ``layout = OverlayLayout.from_robot(robot)`` once; per state, with pinocchi
 ``arc_segments(layout, axes, arcs, rows)`` for the line segments of the parts ``rows``.
 
 >>> import math
->>> MAX_ANGLE == math.radians(330.0), SEGMENTS_PER_JOINT
-(True, 34)
+>>> MAX_ANGLE == math.radians(270.0), SEGMENTS_PER_JOINT
+(True, 50)
+>>> [nice_ceil(x) for x in (0.0, 0.8, 1.0, 1.3, 3.7, 19.0, 0.0041)]
+[0.0, 1.0, 1.0, 2.0, 5.0, 20.0, 0.005]
 >>> (quat_z_to(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])) + 0.0).round(4).tolist()  # wxyz
 [[1.0, 0.0, 0.0, 0.0], [0.7071, 0.0, 0.7071, 0.0]]
 >>> bases, direction, head = arrow_geometry(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.5]]), head_length=0.1)
@@ -43,12 +55,31 @@ from typing import NamedTuple
 import numpy as np
 
 from app.dynamics.chain import Robot
-from app.notation import PART_ORDER, PARTS
+from app.notation import DASHES, PART_ORDER, PARTS
 
-ARC_SEGMENTS = 32  # segments per arc (or per prismatic arrow shaft)
+ARC_SEGMENTS = 48  # segments per arc (or per prismatic arrow shaft): fine enough for the dash patterns
 SEGMENTS_PER_JOINT = ARC_SEGMENTS + 2  # + two saturation ticks
-MAX_ANGLE = math.radians(330.0)  # rad, the longest arc
+MAX_ANGLE = math.radians(270.0)  # rad, the longest arc (saturated beyond)
+QUARTER = 0.5 * math.pi  # the angle of one scale unit s_τ
+AUTO_ANGLE = math.radians(240.0)  # "part" scale: the largest |value| of a part sweeps at most this
 PRISMATIC_MAX = 2.5  # saturation length in units of ℓ_ref
+PRISMATIC_AUTO = 2.0  # "part" scale: the longest prismatic arrow, in units of ℓ_ref
+DASH_UNIT = 0.022  # one unit of the dash patterns (twice the arcs' thickness), in units of the size
+SCALE_MODES = ("part", "common")
+#: the saturated arrowheads are drawn this much larger than the normal ones (besides the two ticks)
+SATURATED_HEAD = 1.6
+
+
+def nice_ceil(x: float) -> float:
+    """The smallest number 1, 2 or 5 · 10^k that is ≥ ``x`` (0 for x ≤ 0)."""
+    if not x > 0.0 or not math.isfinite(x):
+        return 0.0
+    e = math.floor(math.log10(x))
+    for m in (1.0, 2.0, 5.0, 10.0):
+        v = m * 10.0**e
+        if v >= x * (1.0 - 1e-12):
+            return float(f"{v:.12g}")
+    return 10.0 ** (e + 1)  # pragma: no cover - unreachable
 
 
 def robot_size(robot: Robot) -> float:
@@ -180,9 +211,9 @@ class OverlayLayout:
             force_ref=float(force_ref) if force_ref else f_ref,
             prismatic_ref_length=0.2 * L,
             radii=np.array([0.085 * L + 0.026 * L * (P - 1 - k) for k in range(P)]),  # total outermost
-            thickness=0.0095 * L,
-            head_radius=0.019 * L,
-            head_length=0.05 * L,
+            thickness=0.011 * L,
+            head_radius=0.021 * L,
+            head_length=0.042 * L,
         )
 
 
@@ -210,7 +241,8 @@ class TorqueArcs(NamedTuple):
     ``values`` (N·m or N; 0 where missing), ``have`` (P,) and ``visible`` (P,: given and switched on),
     ``angle`` (signed rad, revolute), ``length`` (signed m, prismatic), ``saturated``, ``sign`` (±1),
     ``end`` (P, n, 3: where the arrowhead's base sits, m), ``tangent`` (P, n, 3: the head's unit
-    direction), ``head_scale`` (the cone's scale 0 … 1, in steps of 1/8; 0 for hidden parts).
+    direction), ``head_scale`` (the cone's scale: 0 … 1 in steps of 1/8, :data:`SATURATED_HEAD` when
+    saturated; 0 for hidden parts), ``scales`` (:class:`Scales` the angles were drawn with).
     """
 
     values: np.ndarray
@@ -223,21 +255,88 @@ class TorqueArcs(NamedTuple):
     end: np.ndarray
     tangent: np.ndarray
     head_scale: np.ndarray
+    scales: Scales
+
+
+class Scales(NamedTuple):
+    """The scales of the parts (P,) in PART_ORDER: ``torque`` N·m per quarter turn (90°) of arc,
+    ``force`` N per ℓ_ref of arrow; ``mode`` "part" or "common"."""
+
+    mode: str
+    torque: np.ndarray
+    force: np.ndarray
+
+
+def scale_rows(arcs: TorqueArcs) -> dict:
+    """The scales drawn, JSON-ready: ``{"mode", "parts": {part: {"torque": N·m per 90°, "force": N per
+    ℓ_ref}}}`` (what the legend shows)."""
+    return {
+        "mode": arcs.scales.mode,
+        "parts": {
+            part: {"torque": float(arcs.scales.torque[k]), "force": float(arcs.scales.force[k])}
+            for k, part in enumerate(PART_ORDER)
+        },
+    }
+
+
+def part_scales(layout: OverlayLayout, v: np.ndarray, mode: str = "part") -> Scales:
+    """The scales for the values ``v`` (P, n): see the module docstring. In "part" mode a part whose
+    values are all zero (or that has no joint of a kind) keeps the common scale."""
+    if mode not in SCALE_MODES:
+        raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(SCALE_MODES)}")
+    P = len(PART_ORDER)
+    common_t = nice_ceil(0.5 * layout.torque_ref)  # τ_ref ≈ half a turn
+    common_f = nice_ceil(layout.force_ref)  # f_ref ≈ ℓ_ref
+    torque = np.full(P, common_t)
+    force = np.full(P, common_f)
+    if mode == "part":
+        a = np.abs(v)
+        rev, pri = ~layout.prismatic, layout.prismatic
+        for k in range(P):
+            if rev.any():
+                top = float(a[k, rev].max())
+                if top > 1e-9:
+                    torque[k] = nice_ceil(top * QUARTER / AUTO_ANGLE)
+            if pri.any():
+                top = float(a[k, pri].max())
+                if top > 1e-9:
+                    force[k] = nice_ceil(top / PRISMATIC_AUTO)
+    return Scales(mode, torque, force)
+
+
+def min_angles(layout: OverlayLayout) -> np.ndarray:
+    """(P,) rad: the least arc of a non-zero value in "part" mode, 1.5 arrowheads long on the part's ring
+    (at most 60°); a prismatic arrow's least length is 1.5 arrowheads."""
+    return np.minimum(1.5 * layout.head_length / layout.radii, math.radians(60.0))
 
 
 def torque_arcs(
-    layout: OverlayLayout, axes: JointAxes, values: Mapping[str, np.ndarray], shown: Iterable[str]
+    layout: OverlayLayout,
+    axes: JointAxes,
+    values: Mapping[str, np.ndarray],
+    shown: Iterable[str],
+    mode: str = "part",
 ) -> TorqueArcs:
-    """Angles, lengths, saturation and arrowheads of every part in ``values`` ({part: n values})."""
+    """Angles, lengths, saturation and arrowheads of every part in ``values`` ({part: n values}),
+    scaled as ``mode`` says (:func:`part_scales`)."""
     n, centre, axis, e1, e2 = layout.n, *axes
     shown = set(shown)
     v = np.array([values.get(p, np.zeros(n)) for p in PART_ORDER])  # (P, n)
     have = np.array([p in values for p in PART_ORDER])
     visible = np.array([p in shown for p in PART_ORDER]) & have
-    raw_angle = np.pi * v / layout.torque_ref
-    angle = np.clip(raw_angle, -MAX_ANGLE, MAX_ANGLE)
+    scales = part_scales(layout, v, mode)
+    t_scale = np.where(scales.torque > 0, scales.torque, 1.0)[:, None]
+    f_scale = np.where(scales.force > 0, scales.force, 1.0)[:, None]
+    raw_angle = QUARTER * v / t_scale
     ref_len = layout.prismatic_ref_length
-    raw_len = ref_len * v / layout.force_ref
+    raw_len = ref_len * v / f_scale
+    if mode == "part":  # no non-zero value vanishes: at least the arc (shaft) of 1.5 arrowheads
+        nonzero = np.abs(v) > np.maximum(1e-9, 1e-3 * np.where(layout.prismatic, f_scale, t_scale))
+        least = min_angles(layout)[:, None]
+        raw_angle = np.where(nonzero, np.sign(v) * np.maximum(np.abs(raw_angle), least), raw_angle)
+        least_len = 1.5 * layout.head_length
+        raw_len = np.where(nonzero, np.sign(v) * np.maximum(np.abs(raw_len), least_len), raw_len)
+    angle = np.clip(raw_angle, -MAX_ANGLE, MAX_ANGLE)
     length = np.clip(raw_len, -PRISMATIC_MAX * ref_len, PRISMATIC_MAX * ref_len)
     prismatic = layout.prismatic
     saturated = np.where(prismatic, np.abs(raw_len) > PRISMATIC_MAX * ref_len, np.abs(raw_angle) > MAX_ANGLE)
@@ -252,10 +351,29 @@ def torque_arcs(
     )  # (P, n, 3)
     tangent = sign[..., None] * np.where(pri, axis, cos * e2 - sin * e1)
     # heads shrink with short arcs/shafts instead of piling up as beads at near-zero torques (in steps
-    # of 1/8, so that a viewer need only resend the scales when a step changes)
+    # of 1/8, so that a viewer need only resend the scales when a step changes); saturated: enlarged
     drawn = np.where(prismatic, np.abs(length), np.abs(angle) * radius)
-    head = np.round(8.0 * np.clip(drawn / layout.head_length, 0.0, 1.0)) / 8.0 * visible[:, None]
-    return TorqueArcs(v, have, visible, angle, length, saturated, sign, end, tangent, head)
+    head = np.round(8.0 * np.clip(drawn / layout.head_length, 0.0, 1.0)) / 8.0
+    head = np.where(saturated, SATURATED_HEAD, head) * visible[:, None]
+    return TorqueArcs(v, have, visible, angle, length, saturated, sign, end, tangent, head, scales)
+
+
+def dash_on(layout: OverlayLayout, rows: np.ndarray, drawn: np.ndarray) -> np.ndarray:
+    """(V, n, ARC_SEGMENTS) bool: which segments of the arcs (shafts) of the parts ``rows`` are drawn,
+    by each part's dash pattern (:data:`app.notation.DASHES`) over the arc length at the segment's
+    middle; ``drawn`` (V, n): the arcs' lengths (m)."""
+    unit = DASH_UNIT * layout.size
+    s = drawn[..., None] * ((np.arange(ARC_SEGMENTS) + 0.5) / ARC_SEGMENTS)  # (V, n, K), m
+    on = np.ones(s.shape, dtype=bool)
+    for k, row in enumerate(rows):
+        pattern = DASHES.get(PART_ORDER[row], ())
+        if not pattern:
+            continue
+        edges = np.cumsum(pattern) * unit
+        phase = np.mod(s[k], edges[-1])
+        slot = np.searchsorted(edges, phase, side="right")
+        on[k] = slot % 2 == 0  # even slots are dashes, odd ones gaps
+    return on
 
 
 _S = np.linspace(0.0, 1.0, ARC_SEGMENTS + 1)
@@ -283,6 +401,9 @@ def arc_segments(layout: OverlayLayout, axes: JointAxes, arcs: TorqueArcs, rows:
     if sat.any():
         _ticks(layout, segs, rows, sat, axes, arcs)
     drawn = np.where(layout.prismatic, np.abs(arcs.length[rows]), np.abs(arcs.angle[rows]) * r[:, :, 0, 0])
+    gaps = ~dash_on(layout, rows, drawn)  # (V, n, K): the gaps of the dash patterns
+    if gaps.any():
+        segs[:, :, :K][gaps] = np.broadcast_to(centre[None, :, None], (V, n, K, 3))[gaps][:, None, :]
     tiny = drawn < 0.25 * layout.head_length
     if tiny.any():
         segs[tiny] = np.broadcast_to(centre[None], (V, n, 3))[tiny][:, None, None, :]
@@ -297,7 +418,7 @@ def _ticks(layout: OverlayLayout, segs, rows, sat, axes: JointAxes, arcs: Torque
     part = rows[v_idx]
     r = layout.radii[part][:, None]
     pri = layout.prismatic[j_idx][:, None]
-    for k, back in enumerate((1.3, 2.0)):
+    for k, back in enumerate((SATURATED_HEAD + 0.3, SATURATED_HEAD + 0.9)):
         gap = back * layout.head_length
         th = (arcs.angle[part, j_idx] - arcs.sign[part, j_idx] * gap / r[:, 0])[:, None]
         radial = np.cos(th) * e1[j_idx] + np.sin(th) * e2[j_idx]
@@ -312,11 +433,15 @@ def _ticks(layout: OverlayLayout, segs, rows, sat, axes: JointAxes, arcs: Torque
 def arc_rows(layout: OverlayLayout, axes: JointAxes, arcs: TorqueArcs) -> dict[str, list[dict]]:
     """The overlays as plain JSON-ready data: ``rows[part][i]`` for joint i (0-based) with ``type``,
     ``centre`` (origin of frame {i}, 1-based {i-1}), ``axis``, ``start_direction``, ``radius``, ``value``
-    (None if not given), ``saturated``, ``end``, ``colour`` and ``angle`` (rad) or ``length`` (m)."""
+    (None if not given), ``saturated``, ``end``, ``colour``, ``dash``, ``scale`` (N·m per 90° of arc, or
+    N per ℓ_ref), ``head_scale``, ``drawn_length`` (m of arc or shaft) and ``angle`` (rad) or ``length`` (m).
+    """
     out: dict[str, list[dict]] = {}
     for k, part in enumerate(PART_ORDER):
         rows = []
         for i in range(layout.n):
+            pri = bool(layout.prismatic[i])
+            drawn = abs(arcs.length[k, i]) if pri else abs(arcs.angle[k, i]) * layout.radii[k]
             row = {
                 "joint": i,
                 "type": "prismatic" if layout.prismatic[i] else "revolute",
@@ -328,6 +453,10 @@ def arc_rows(layout: OverlayLayout, axes: JointAxes, arcs: TorqueArcs) -> dict[s
                 "saturated": bool(arcs.saturated[k, i]),
                 "end": arcs.end[k, i].tolist(),
                 "colour": PARTS[part].colour,
+                "dash": list(DASHES.get(part, ())),
+                "scale": float(arcs.scales.force[k] if pri else arcs.scales.torque[k]),
+                "head_scale": float(arcs.head_scale[k, i]),
+                "drawn_length": float(drawn),
             }
             if layout.prismatic[i]:
                 row["length"] = float(arcs.length[k, i])

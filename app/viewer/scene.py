@@ -39,9 +39,11 @@ from . import overlays as ov
 from .arrows import Arrows
 from .colors import HIGHLIGHT_RGB, PART_COLORS, U_C_RGB, U_NEXT_RGB
 from .geometry import robot_pieces
-from .trace import Trace
+from .trace import LABEL_SCREEN_SCALE, Trace
 
 GHOST_OPACITY = 0.3
+#: the total's arcs are drawn this much thicker than the parts' (its second cue besides black)
+TOTAL_WIDTH = 1.5
 
 
 def _quat_wxyz(R: np.ndarray) -> np.ndarray:
@@ -78,6 +80,7 @@ class RobotScene:
         torque_ref: float | None = None,
         force_ref: float | None = None,
         q: Sequence[float] | None = None,
+        scale: str = "part",
     ):
         if robot.pin_model is None:
             raise ValueError(f"robot '{robot.id}' has no pinocchio model")
@@ -98,6 +101,9 @@ class RobotScene:
         self._prismatic = lay.prismatic
         self._F = lay.F
 
+        if scale not in ov.SCALE_MODES:
+            raise ValueError(f"unknown scale mode {scale!r}; expected one of {list(ov.SCALE_MODES)}")
+        self.scale_mode = scale
         self._build_nodes()
         self._arcs: tuple[ov.JointAxes, ov.TorqueArcs] | None = None
         self._q = None
@@ -128,8 +134,14 @@ class RobotScene:
         self._meshes = []
         self._ghosts = None  # translucent copies of the meshes, made on first use
         self._see_through = False
+        corners = []  # the pieces' bounding boxes, 8 corners each, in their joint frame (for the camera)
         for piece in robot_pieces(self.robot):
             T = piece.placement
+            lo, hi = piece.mesh.bounds
+            box = np.array(
+                [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+            )
+            corners.append((piece.joint, box @ T[:3, :3].T + T[:3, 3]))
             self._meshes.append(
                 s.add_glb(
                     f"{self._link_names[piece.joint]}/{piece.name}",
@@ -138,6 +150,7 @@ class RobotScene:
                     position=T[:3, 3],
                 )
             )
+        self._corners = corners
         # lecture frames {0} … {n}, fixed in their joint frame
         self._frame_local = [self.robot.T_base.copy()] + [self._F[i] for i in range(n)]
         self._frames = []
@@ -158,7 +171,7 @@ class RobotScene:
                     f"{{{i}}}",
                     position=(0.02 * L, 0.02 * L, 0.02 * L),
                     anchor="bottom-left",
-                    font_screen_scale=0.9,
+                    font_screen_scale=LABEL_SCREEN_SCALE,
                 )
             )
             self._frames.append(fr)
@@ -176,7 +189,7 @@ class RobotScene:
                         text,
                         position=pos,
                         anchor=anchor,
-                        font_screen_scale=0.85,
+                        font_screen_scale=LABEL_SCREEN_SCALE,
                         visible=False,
                     )
                 )
@@ -209,7 +222,7 @@ class RobotScene:
                 f"{root}/torque/{part}",
                 np.zeros((n * ov.SEGMENTS_PER_JOINT, 2, 3)),
                 PART_COLORS[part].rgb,
-                thickness=self.layout.thickness,
+                thickness=self.layout.thickness * (TOTAL_WIDTH if part == "total" else 1.0),
                 visible=False,
             )
         P = len(PART_ORDER)
@@ -325,7 +338,7 @@ class RobotScene:
 
     def _draw_parts(self, R, t, values: dict[str, np.ndarray], shown: set[str]) -> None:
         axes = ov.joint_axes(self.layout, R, t)
-        arcs = ov.torque_arcs(self.layout, axes, values, shown)
+        arcs = ov.torque_arcs(self.layout, axes, values, shown, self.scale_mode)
         rows = np.flatnonzero(arcs.visible)
         if rows.size:
             segs = ov.arc_segments(self.layout, axes, arcs, rows)
@@ -419,6 +432,7 @@ class RobotScene:
                     "see_through": self._see_through,
                     "label_scale": self.label_scale,
                 },
+                "scale": ov.scale_rows(self._arcs[1]),
                 "torque_ref": self.torque_ref,
                 "force_ref": self.force_ref,
                 "prismatic_ref_length": self.prismatic_ref_length,
@@ -456,6 +470,30 @@ class RobotScene:
                 )
         out["u_next"].sort(key=lambda row: row["index"])
         return out
+
+    # ----------------------------------------------------------------------------- view settings
+
+    def set_scale_mode(self, mode: str) -> None:
+        """``"part"`` (each part its own scale) or ``"common"`` (one scale); redraws the last state."""
+        if mode not in ov.SCALE_MODES:
+            raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(ov.SCALE_MODES)}")
+        with self._lock:
+            self._check_alive()
+            if mode == self.scale_mode:
+                return
+            self.scale_mode = mode
+            arcs = self._arcs[1]
+            values = {p: arcs.values[k] for k, p in enumerate(PART_ORDER) if arcs.have[k]}
+        self.update(self._q, values, {**self._overlays, "label_scale": self.label_scale})
+
+    def extent_points(self) -> np.ndarray:
+        """World points (m) that bound the robot as drawn now: the corners of its visual pieces' boxes
+        and the lecture frames' origins (for framing the camera, :mod:`app.viewer.camera`)."""
+        with self._lock:
+            poses = self._link_poses()
+            pts = [box @ poses[j][:3, :3].T + poses[j][:3, 3] for j, box in self._corners]
+            pts.append(np.array([(poses[i] @ T)[:3, 3] for i, T in enumerate(self._frame_local)]))
+            return np.concatenate(pts)
 
     # ------------------------------------------------------------------ Newton–Euler stepper API
 

@@ -16,6 +16,10 @@ from .arrows import Arrows
 from .colors import HIGHLIGHT_RGB, rgb_to_hex, to_rgb
 from .geometry import link_hull
 
+#: the 3D labels' font size (viser's screen scale; its 1 ≈ 11 px is too small for a lecture hall), times
+#: the scene's label scale (RobotScene.set_label_scale: the page's font scale); the scene's labels too
+LABEL_SCREEN_SCALE = 1.6
+
 
 class Trace:
     """Arrows under ``root`` (``root/{name}``) and highlight hulls under the joint nodes ``link_names``.
@@ -64,7 +68,7 @@ class Trace:
                     label,
                     position=o + v,
                     anchor="bottom-left",
-                    font_screen_scale=self.label_scale,
+                    font_screen_scale=LABEL_SCREEN_SCALE * self.label_scale,
                 )
             else:
                 nodes[1].text = label
@@ -78,7 +82,7 @@ class Trace:
         """The labels drawn so far at the current ``label_scale``."""
         for (_, label), *_ in self._arrows.values():
             if label is not None:
-                label.font_screen_scale = self.label_scale
+                label.font_screen_scale = LABEL_SCREEN_SCALE * self.label_scale
 
     def clear(self) -> None:
         """Remove every arrow."""
