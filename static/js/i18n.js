@@ -109,18 +109,30 @@ export function bindLangButtons(root = document) {
   }
 }
 
-// The server's error texts are English. For the messages a student meets most (bad joint values),
-// a German rendering; anything else is shown as the server wrote it.
+// The server's error texts are English. For the messages a student meets most (bad joint values, a
+// joint beyond its range), a German rendering; anything else is shown as the server wrote it. The server
+// counts joints as the page does: "joint 3: q = …" (app/api/state.py).
+const deWhere = (where) => where.replace(/^joint (\d+)$/, "Gelenk $1");
 const DETAIL_DE = [
-  [/^(\w[\w.]*)\[(\d+)\] = (\S+) is outside the allowed range \[(\S+), (\S+)\]$/,
-    (m) => `${m[1]}[${m[2]}] = ${m[3]} liegt außerhalb des zulässigen Bereichs [${m[4]}, ${m[5]}]`],
-  [/^(\w[\w.]*)\[(\d+)\] is not a finite number \(NaN or infinity\)$/,
-    (m) => `${m[1]}[${m[2]}] ist keine endliche Zahl (NaN oder unendlich)`],
+  [/^(.+?): (\w+) = (\S+)((?: \S+)?) is outside the allowed range \[(\S+), (\S+)\]((?: \S+)?)$/,
+    (m) => `${deWhere(m[1])}: ${m[2]} = ${m[3]}${m[4]} liegt außerhalb des zulässigen Bereichs [${m[5]}, ${m[6]}]${m[7]}`],
+  [/^(.+?): (\w+) is not a finite number \(NaN or infinity\)$/,
+    (m) => `${deWhere(m[1])}: ${m[2]} ist keine endliche Zahl (NaN oder unendlich)`],
+  [/^joint (\d+): q = (\S+) (\S+) is outside the joint's range \[(\S+), (\S+)\] (\S+)$/,
+    (m) => `Gelenk ${m[1]}: q = ${m[2]} ${m[3]} liegt außerhalb des Gelenkbereichs [${m[4]}, ${m[5]}] ${m[6]}`],
+  [/^(\w[\w.]*) = (\S+)((?: \S+)?) is outside the allowed range \[(\S+), (\S+)\]((?: \S+)?)$/,
+    (m) => `${m[1]} = ${m[2]}${m[3]} liegt außerhalb des zulässigen Bereichs [${m[4]}, ${m[5]}]${m[6]}`],
   [/^(\w[\w.]*) must have (\d+) entries, got (.+)$/,
     (m) => `${m[1]} muss ${m[2]} Einträge haben, hat aber ${m[3]}`],
   [/^(\w[\w.]*) is missing; expected (\d+) numbers$/, (m) => `${m[1]} fehlt; erwartet werden ${m[2]} Zahlen`],
   [/^unknown robot '(.*)'$/, (m) => `unbekannter Roboter '${m[1]}'`],
   [/^unknown session '(.*)'$/, (m) => `unbekannte Sitzung '${m[1]}'`],
+  [/^motor model on: the reflected rotor inertia Jm·G² is in M\(q\), the viscous B·G² in R$/,
+    () => "Motormodell an: die reflektierte Rotorträgheit Jm·G² ist in M(θ), die viskose Reibung B·G² in R"],
+  [/^motor data given but not used \(motor model off\): rigid-body dynamics only$/,
+    () => "Motordaten vorhanden, aber nicht verwendet (Motormodell aus): nur die Starrkörperdynamik"],
+  [/^(.+): Coulomb friction Tc is not modelled \(only the viscous B·G²\)$/,
+    (m) => `${m[1]}: Coulomb-Reibung Tc wird nicht modelliert (nur die viskose B·G²)`],
 ];
 
 /** A server error text in the page's language (German for the common cases, else unchanged). */

@@ -166,13 +166,13 @@ def test_bad_values_show_errors(page, shot):
     open_lab(page, "/lab/lecture-2link?units=rad")
     settled(page)
     field = page.locator('input[data-field="q"][data-joint="0"]')
-    # out of the joint's range: the server says why, the page shows it in red
-    field.fill("7")
+    # beyond any sensible value (|q| > 1000 rad): the server says why, the page shows it in red
+    field.fill("7000")
     hook = settled(page)
     assert hook["lastError"]["seq"] == hook["sentSeq"]
     err = page.locator("#error-line")
     err.wait_for(state="visible")
-    assert "q[0]" in err.inner_text() and "7" in err.inner_text()
+    assert "joint 1: q = 7000 rad is outside the allowed range" in err.inner_text(), err.inner_text()
     assert page.locator("#numbers").evaluate("el => el.classList.contains('stale')")
     shot(page, "server-error")
     # not a number: the page says so itself and sends nothing
@@ -321,12 +321,76 @@ def test_older_answers_never_overwrite_newer_ones(page, api):
 def test_server_errors_in_german(page):
     open_lab(page, "/lab/lecture-2link?units=rad&lang=de")
     settled(page)
-    page.locator('input[data-field="q"][data-joint="1"]').fill("9")
+    page.locator('input[data-field="q"][data-joint="1"]').fill("9000")
     settled(page)
     err = page.locator("#error-line")
     err.wait_for(state="visible")
     text = err.inner_text()
-    assert "q[1] = 9 liegt außerhalb des zulässigen Bereichs" in text, text
+    assert "Gelenk 2: q = 9000 rad liegt außerhalb des zulässigen Bereichs [-1000, 1000] rad" in text, text
+
+
+#: Corke's nominal Puma pose as a link: q3 = +π lies beyond the joint's +45°
+QN_LINK = "/lab/puma560?q=0,0.785398,3.141593,0,0.785398,0&units=rad"
+
+
+@pytest.mark.parametrize(
+    ("lang", "warning"),
+    [
+        ("en", "joint 3: q = 3.1416 rad is outside the joint's range [-3.927, 0.7854] rad"),
+        ("de", "Gelenk 3: q = 3.1416 rad liegt außerhalb des Gelenkbereichs [-3.927, 0.7854] rad"),
+    ],
+)
+def test_a_state_beyond_the_joint_limits_shows_numbers_and_a_warning(page, api, shot, lang, warning):
+    """A link beyond a joint's range: the numbers are there (not "–", not stale), with a visible warning."""
+    open_lab(page, f"{QN_LINK}&lang={lang}")
+    hook = settled(page)
+    assert hook["lastRender"]["seq"] == hook["sentSeq"] and not hook["lastError"]
+    assert hook["lastSent"]["q"][2] == 3.141593, "the link's value is sent as it is, not clamped"
+    shown = numbers(page)
+    assert_numbers_match(shown, api_dynamics(api, "puma560", hook["lastSent"]))
+    assert all(text != "–" for part in PARTS for _, text in shown[part])
+    line = page.locator("#state-warnings")
+    line.wait_for(state="visible")
+    assert warning in line.inner_text(), line.inner_text()
+    assert page.locator("#state-warnings li").count() == 1
+    assert page.locator("#error-line").is_hidden()
+    assert not page.locator("#numbers").evaluate("el => el.classList.contains('stale')")
+    shot(page, f"beyond-limits-{lang}")
+    # back inside the range: the warning goes
+    page.locator('input[data-field="q"][data-joint="2"]').fill("-3.141593")
+    settled(page)
+    line.wait_for(state="hidden")
+
+
+def test_the_robots_notes_beside_its_name(page, api, shot):
+    """GET /api/robots/{id}'s notes and warnings behind an info button by the robot's name."""
+    table = {
+        "name": "Motor arm",
+        "links": [
+            {"a": 0.5, "m": 1.0, "r": [-0.25, 0, 0], "Jm": 1e-4, "G": 50.0, "B": 1e-3, "Tc": [0.1, -0.1]},
+            {"a": 0.4, "m": 0.5, "r": [-0.2, 0, 0]},
+        ],
+    }
+    status, robot = api("POST", "/api/robots", {"dh": table})
+    assert status == 201, robot
+    open_lab(page, f"/lab/{robot['id']}?lang=en")
+    settled(page)
+    btn = page.locator("#robot-info")
+    btn.wait_for(state="visible")
+    assert btn.inner_text().strip().endswith(str(len(robot["notes"]) + len(robot["warnings"])))
+    pop = page.locator("#robot-info-pop")
+    assert pop.is_hidden()
+    btn.click()
+    pop.wait_for(state="visible")
+    assert "motor model on" in pop.locator('li[data-kind="note"]').first.inner_text()
+    assert "Coulomb friction Tc is not modelled" in pop.locator('li[data-kind="warning"]').first.inner_text()
+    shot(page, "robot-notes")
+    page.keyboard.press("Escape")
+    pop.wait_for(state="hidden")
+    # a robot without notes has no button
+    open_lab(page, "/lab/lecture-2link")
+    settled(page)
+    assert page.locator("#robot-info").count() == 0
 
 
 def test_url_keys_belong_to_one_module(page):

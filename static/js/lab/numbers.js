@@ -10,6 +10,7 @@ import { fmt } from "../format.js";
 import { jointSymbol } from "../joints.js";
 import { tex } from "../math.js";
 import { getLang } from "../i18n.js";
+import { LabNotices } from "./notices.js";
 
 export class NumbersPanel {
   /** `notation`: the notation table (js/notation.js): part order, colours, TeX, labels. */
@@ -20,6 +21,7 @@ export class NumbersPanel {
     this.order = notation.PART_ORDER; // total, inertial, coriolis, gravity, friction, tool
     this.drawn = [];
     this.last = null;
+    this.notices = new LabNotices(robot); // the state's warnings, the robot's notes (js/lab/notices.js)
     this.buildTable();
     this.buildHeat();
     this.relabel();
@@ -140,6 +142,7 @@ export class NumbersPanel {
       tex(th.querySelector(".part-tex"), this.notation.partTex(part));
       th.title = `${def.name[lang]}: ${this.notation.partLabel(part, lang)}`;
     }
+    this.notices?.relabel();
     if (this.last) this.update(this.last, this.drawn);
   }
 
@@ -147,6 +150,7 @@ export class NumbersPanel {
   update(msg, drawnParts) {
     this.last = msg;
     this.drawn = drawnParts;
+    this.notices.showState(msg.warnings);
     for (const part of this.order) {
       const values = msg[this.notation.MESSAGE_KEY[part]] || [];
       const cells = this.cells[part];
