@@ -3,9 +3,46 @@
 from __future__ import annotations
 
 import argparse
+import os
+import socket
 import sys
 import threading
 import webbrowser
+
+#: the largest websocket frame the server reads (bytes): larger ones are refused by uvicorn with close
+#: code 1009 before they are buffered (the lab's own limit, 64 KB, answers with a message below it)
+WS_MAX_BYTES = 1 << 17
+
+
+def machine_names() -> list[str]:
+    """This machine's host names and addresses, the names students may reach a wildcard bind under."""
+    names = {socket.gethostname(), socket.getfqdn()}
+    try:
+        names.update(socket.gethostbyname_ex(socket.gethostname())[2])
+    except OSError:
+        pass
+    return sorted(n for n in names if n)
+
+
+def course_hosts(args: argparse.Namespace) -> list[str]:
+    """The Host names the server answers to besides loopback: ``--allowed-host``, ROBODYN_ALLOWED_HOSTS
+    (comma-separated) and, for a wildcard bind, this machine's own names."""
+    hosts = list(args.allowed_host or [])
+    hosts += [h.strip() for h in os.environ.get("ROBODYN_ALLOWED_HOSTS", "").split(",") if h.strip()]
+    if args.host in ("0.0.0.0", "::"):
+        hosts += machine_names()
+    return hosts
+
+
+def uvicorn_options(args: argparse.Namespace) -> dict:
+    """uvicorn.run's options: the websocket frame limit is enforced by the server, before buffering."""
+    return {
+        "host": args.host,
+        "port": args.port,
+        "log_level": args.log_level,
+        "ws": "websockets-sansio",
+        "ws_max_size": WS_MAX_BYTES,
+    }
 
 
 def _serve(args: argparse.Namespace) -> int:
@@ -16,15 +53,33 @@ def _serve(args: argparse.Namespace) -> int:
     from app.api.store import default_data_dir
 
     data = args.data or str(default_data_dir())
-    settings = Settings(host=args.host, port=args.port, viewer=not args.no_viewer, data_dir=data)
+    settings = Settings(
+        host=args.host,
+        port=args.port,
+        viewer=not args.no_viewer,
+        data_dir=data,
+        course=True if args.course else None,
+        allowed_hosts=course_hosts(args),
+    )
     app = create_app(settings)
     url = f"http://{'127.0.0.1' if args.host in ('0.0.0.0', '::') else args.host}:{args.port}/"
     print(
         f"RoboDyn Lab: open {url}  (Ctrl+C stops); user robots in {app.state.registry.store.dir}", flush=True
     )
+    access = app.state.access
+    if access.course:
+        names = [h for h in settings.allowed_hosts if "." in h or ":" in h] or [args.host]
+        base = f"http://{names[0]}:{args.port}"
+        print(
+            f"Course mode: students need the course key.\n  course key:   {access.course_key}\n"
+            f"  join link:    {base}/join?key={access.course_key}\n"
+            f"  lecturer key: {access.lecturer_key}  (adds robots to the shared library; keep it private)\n"
+            f"  host names:   {', '.join(settings.allowed_hosts) or '(loopback only)'}",
+            flush=True,
+        )
     if args.open:
         threading.Timer(1.5, webbrowser.open, args=(url,)).start()
-    uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level, ws="websockets-sansio")
+    uvicorn.run(app, **uvicorn_options(args))
     return 0
 
 
@@ -60,6 +115,18 @@ def main(argv: list[str] | None = None) -> int:
     s.add_argument("--open", action="store_true", help="open a browser")
     s.add_argument("--no-viewer", action="store_true", help="do not start the 3D viewer")
     s.add_argument("--log-level", default="warning")
+    s.add_argument(
+        "--course",
+        action="store_true",
+        help="course mode (course key needed) also on loopback, e.g. behind a proxy; on by default when "
+        "--host is beyond loopback. Keys: ROBODYN_COURSE_KEY, ROBODYN_LECTURER_KEY (else generated)",
+    )
+    s.add_argument(
+        "--allowed-host",
+        action="append",
+        metavar="NAME",
+        help="a host name students use to reach the server (repeatable; also ROBODYN_ALLOWED_HOSTS)",
+    )
     s.add_argument(
         "--data",
         metavar="DIR",

@@ -133,7 +133,7 @@ def test_every_route_sends_its_declared_model(client, openapi):
     c("get", "/api/opcounts?n_max=3", 200)
     session = c("post", "/api/sessions", 201, json={"robot": "planar-3r"}).json()
     c("get", f"/api/sessions/{session['session']}/scene", 200)
-    c("delete", f"/api/sessions/{session['session']}", 204)
+    c("delete", f"/api/sessions/{session['session']}?token={session['token']}", 204)
     lessons = c("get", "/api/lessons", 200).json()
     assert [x["id"] for x in lessons] == [x.id for x in load_lessons()]
     for lesson in lessons:

@@ -17,9 +17,11 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
+from . import access as access_mod
 from . import docs, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
+from .security import Guard
 from .sessions import SessionManager
 from .settings import Settings
 from .store import RobotStore
@@ -104,7 +106,8 @@ async def _reap(sessions: SessionManager) -> None:
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or Settings()
-    sessions = SessionManager(settings.max_sessions)
+    sessions = SessionManager(settings.max_sessions, per_client=settings.max_sessions_per_client)
+    access = access_mod.Access.from_settings(settings)
     host = ViewerHost(sessions)
 
     @asynccontextmanager
@@ -137,6 +140,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.registry = RobotRegistry(settings.max_user_robots, RobotStore(settings.data_dir))
     app.state.sessions = sessions
     app.state.viewer = host
+    app.state.access = access
 
     @app.exception_handler(UnknownRobot)
     async def unknown_robot(_: Request, exc: UnknownRobot):
@@ -167,6 +171,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(routes_methods.router)
     app.include_router(routes_lessons.router)
     app.include_router(make_router(host, settings.allowed_origins))
+    app.include_router(access_mod.make_router(access))
 
     @app.get("/", include_in_schema=False)
     def start_page():
@@ -182,4 +187,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     app.mount("/static", StaticFiles(directory=STATIC), name="static")
     app.add_middleware(BodyLimit, limit=settings.max_body_bytes, upload_limit=uploads.MAX_UPLOAD_BODY)
+    # outermost: Host/Origin checks, the course key and the security headers (app/api/security.py)
+    hosts = [*settings.allowed_hosts, *([settings.host] if access.course else [])]
+    app.add_middleware(Guard, access=access, allowed_hosts=hosts, allowed_origins=settings.allowed_origins)
     return app

@@ -30,11 +30,13 @@ class ErrorDetail(BaseModel):
 def errors(*codes: int) -> dict[int | str, dict[str, Any]]:
     """The ``responses`` of a route that can fail with these status codes."""
     text = {
+        401: "this server needs the course key (course mode: enter it on /join)",
+        403: "not allowed: the session's token is missing or wrong, or the lecturer key is needed",
         400: "the upload form cannot be read",
         404: "unknown robot, lesson, exercise or session",
         413: "request body too large",
         422: "the request or the state cannot be used (the message says which field and why)",
-        429: "too many open sessions",
+        429: "too many open sessions (of this server or of this client), or a derivation still running",
     }
     return {c: {"model": ErrorDetail, "description": text[c]} for c in codes}
 
@@ -222,6 +224,8 @@ class Limits(Out):
 
 class SessionInfo(Out):
     session: str
+    #: the session's secret: required on its websocket (in ``ws``), its viewer (in ``viewer``) and DELETE
+    token: str
     robot: RobotDetail
     viewer: str
     ws: str

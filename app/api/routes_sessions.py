@@ -7,7 +7,7 @@ import time
 import anyio
 import orjson
 from anyio import to_thread
-from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Header, HTTPException, Query, Request, WebSocket, WebSocketDisconnect
 
 from app.dynamics import limits
 
@@ -30,6 +30,9 @@ DRAW_INTERVAL = 1 / 30
 DRAW_LIMITER = anyio.CapacityLimiter(1)
 #: the modes' clock: a playing simulation sends ~30 frames per second
 TICK_INTERVAL = 1 / 30
+#: simulation work (stepping, its commands) runs in worker threads, at most this many at once for all
+#: sessions, never on the event loop; each frame's CPU is capped in app/api/modes/sim.py
+SIM_LIMITER = anyio.CapacityLimiter(2)
 
 
 @router.post(
@@ -41,24 +44,37 @@ TICK_INTERVAL = 1 / 30
     summary="Open a lab session",
 )
 def create_session(body: SessionCreate, request: Request):
+    """A session of this client (at most ``Settings.max_sessions_per_client`` open per address); its
+    ``token`` is in the ``ws`` and ``viewer`` URLs and is needed to DELETE it."""
     robot = request.app.state.registry.get(body.robot)
     try:
-        s = request.app.state.sessions.create(robot)
+        s = request.app.state.sessions.create(robot, owner=request.client.host if request.client else "")
     except OverflowError as exc:
         raise HTTPException(429, str(exc)) from None
     return {
         "session": s.sid,
+        "token": s.token,
         "robot": robot_detail(robot),
-        "viewer": f"/viser/s/{s.sid}/",
-        "ws": f"/api/sessions/{s.sid}/ws",
+        "viewer": f"/viser/s/{s.sid}/?token={s.token}",
+        "ws": f"/api/sessions/{s.sid}/ws?token={s.token}",
         "limits": limits.as_dict(),
     }
 
 
-@router.delete("/{sid}", status_code=204, responses=errors(404), summary="Close a lab session")
-def delete_session(sid: str, request: Request):
-    if not request.app.state.sessions.remove(sid):
+@router.delete("/{sid}", status_code=204, responses=errors(403, 404), summary="Close a lab session")
+def delete_session(
+    sid: str,
+    request: Request,
+    token: str | None = Query(None, max_length=100, description="the session's token"),
+    x_session_token: str | None = Header(None, max_length=100),
+):
+    sessions = request.app.state.sessions
+    s = sessions.get(sid)
+    if s is None:
         raise HTTPException(404, f"unknown session '{sid}'")
+    if not s.token_ok(token or x_session_token):
+        raise HTTPException(403, "this session belongs to another tab (its token is missing or wrong)")
+    sessions.remove(sid)
 
 
 @router.get(
@@ -88,8 +104,18 @@ async def lab_socket(ws: WebSocket, sid: str):
     if not origin_allowed(ws.headers, app.state.settings.allowed_origins):
         await ws.close(code=4403, reason="origin not allowed")
         return
-    await ws.accept()
-    session.connections += 1
+    if not session.token_ok(ws.query_params.get("token")):
+        await ws.close(code=4403, reason="this session belongs to another tab (token missing or wrong)")
+        return
+    if session.connections > 0:
+        await ws.close(code=4409, reason="this session already has an open lab socket")
+        return
+    session.connections += 1  # before the accept: a second socket racing this one is refused
+    try:
+        await ws.accept()
+    except BaseException:
+        session.connections -= 1
+        raise
     latest: dict = {}
     wake = anyio.Event()
 
@@ -97,8 +123,13 @@ async def lab_socket(ws: WebSocket, sid: str):
         nonlocal wake
         try:
             while True:
-                text = await ws.receive_text()
+                frame = await ws.receive()
+                if frame["type"] == "websocket.disconnect":
+                    break
+                text = frame.get("text")
                 try:
+                    if text is None:
+                        raise ValueError("binary frames are not part of the lab protocol: send JSON text")
                     if len(text) > MAX_MESSAGE_BYTES:
                         raise ValueError(f"message larger than {MAX_MESSAGE_BYTES} bytes")
                     msg = orjson.loads(text)
@@ -118,7 +149,7 @@ async def lab_socket(ws: WebSocket, sid: str):
                 else:  # newest state wins: an unprocessed older one is overwritten
                     latest[msg["type"]] = msg
                 wake.set()
-        except WebSocketDisconnect:
+        except (WebSocketDisconnect, RuntimeError):  # closed (also by the server: the session ended)
             pass
         finally:
             tg.cancel_scope.cancel()
@@ -147,13 +178,20 @@ async def lab_socket(ws: WebSocket, sid: str):
                     await to_thread.run_sync(mode.draw, limiter=DRAW_LIMITER)
             await anyio.sleep(max(0.0, DRAW_INTERVAL - (time.perf_counter() - t0)))
 
-    async def clock():
+    async def clock(tg):
         """The modes' wall clock, ~30 ticks per second (a playing simulation pushes its frames)."""
         last = time.perf_counter()
         while True:
             await anyio.sleep(TICK_INTERVAL)
+            if app.state.sessions.get(sid) is not session:  # DELETEd: this socket ends with it
+                await ws.close(code=4410, reason="the session ended")
+                tg.cancel_scope.cancel()
+                return
             now = time.perf_counter()
-            pushed = session.tick(now - last)
+            if session.ticking():  # a playing simulation steps in a worker thread, CPU-capped per frame
+                pushed = await to_thread.run_sync(session.tick, now - last, limiter=SIM_LIMITER)
+            else:
+                pushed = []
             last = now
             for frame in pushed:
                 try:
@@ -172,9 +210,13 @@ async def lab_socket(ws: WebSocket, sid: str):
                 pending = latest.pop(kind, None)
                 if pending is None:
                     continue
-                # the dynamics take ~20 µs: computed right here, answered at once
+                # the dynamics take ~20 µs: computed right here, answered at once; a mode that may
+                # cost more (the simulation) runs in the bounded worker threads
                 for msg in pending if mode.ordered else [pending]:
-                    reply = session.handle(kind, msg)
+                    if getattr(mode, "offload", False):
+                        reply = await to_thread.run_sync(session.handle, kind, msg, limiter=SIM_LIMITER)
+                    else:
+                        reply = session.handle(kind, msg)
                     try:
                         await send(reply)
                     except (WebSocketDisconnect, RuntimeError):  # the tab went away mid-update
@@ -186,7 +228,7 @@ async def lab_socket(ws: WebSocket, sid: str):
         async with anyio.create_task_group() as tg:
             tg.start_soon(reader, tg)
             tg.start_soon(worker)
-            tg.start_soon(clock)
+            tg.start_soon(clock, tg)
             tg.start_soon(drawer)
     finally:
         session.connections -= 1

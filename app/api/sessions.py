@@ -31,9 +31,13 @@ class Session:
     keeps its own state in ``modes[kind]``. Methods may be called from worker threads; a lock
     serialises them."""
 
-    def __init__(self, sid: str, robot: Robot):
+    def __init__(self, sid: str, robot: Robot, owner: str = ""):
         self.sid = sid
         self.robot = robot
+        #: the secret of the tab that created the session (its socket, viewer and DELETE need it)
+        self.token = secrets.token_urlsafe(18)
+        self.owner = owner  # the client address that created it (sessions per address are bounded)
+        self.viewers = 0  # open viewer sockets through the proxy (at most one)
         self.work = Workspace(robot)  # the session's pinocchio model + data (not a websocket)
         self.lock = threading.RLock()
         self.client: Any = None  # the viser client showing this session
@@ -52,6 +56,14 @@ class Session:
             reply = self.modes[kind].handle(msg)
         self.touched = time.monotonic()
         return reply
+
+    def token_ok(self, token: str | None) -> bool:
+        """Whether ``token`` is this session's secret (constant-time comparison)."""
+        return token is not None and secrets.compare_digest(token.encode(), self.token.encode())
+
+    def ticking(self) -> bool:
+        """Whether a mode advances with the clock now (a playing simulation)."""
+        return any(getattr(m, "playing", False) for m in self.modes.values())
 
     def tick(self, wall_seconds: float) -> list[dict]:
         """Let every mode advance with the wall clock; the messages they push."""
@@ -137,26 +149,36 @@ class Session:
 
 
 class SessionManager:
-    """All sessions of this process; bounded in number. A session ends ``idle_seconds`` after its last
-    message or after its lab websocket closed (whichever is later) while no socket or viewer holds it:
-    :meth:`expire` runs on every create and every ``REAP_SECONDS`` from the app's lifespan."""
+    """All sessions of this process; bounded in number, and per client address (``per_client``). A
+    session ends ``idle_seconds`` after its creation, its last message or its lab websocket closing
+    (whichever is latest) while no socket or viewer holds it (the page reconnects within 5 s, and a
+    page whose session is gone opens a new one): :meth:`expire` runs on every create and every
+    ``REAP_SECONDS`` from the app's lifespan."""
 
     #: how often the app's lifespan task calls :meth:`expire` (s)
-    REAP_SECONDS = 30.0
+    REAP_SECONDS = 10.0
 
-    def __init__(self, max_sessions: int = 500, idle_seconds: float = 600.0):
+    def __init__(self, max_sessions: int = 500, idle_seconds: float = 60.0, per_client: int = 20):
         self._sessions: dict[str, Session] = {}
         self._lock = threading.Lock()
         self.max_sessions = max_sessions
         self.idle_seconds = idle_seconds
+        self.per_client = per_client
 
-    def create(self, robot: Robot) -> Session:
+    def create(self, robot: Robot, owner: str = "") -> Session:
+        """A new session of ``owner`` (a client address); OverflowError when this server or this
+        client has too many open."""
         self.expire()
         with self._lock:
             if len(self._sessions) >= self.max_sessions:
                 raise OverflowError("too many open sessions; close a tab or try again later")
+            mine = sum(1 for s in self._sessions.values() if s.owner == owner)
+            if mine >= self.per_client:
+                raise OverflowError(
+                    f"your address has {mine} open lab sessions (at most {self.per_client}); close a tab"
+                )
             sid = secrets.token_urlsafe(12)
-            s = self._sessions[sid] = Session(sid, robot)
+            s = self._sessions[sid] = Session(sid, robot, owner)
             return s
 
     def get(self, sid: str) -> Session | None:
@@ -177,7 +199,10 @@ class SessionManager:
             stale = [
                 k
                 for k, s in self._sessions.items()
-                if s.connections == 0 and s.client is None and now - s.touched > self.idle_seconds
+                if s.connections == 0
+                and s.viewers == 0
+                and s.client is None
+                and now - s.touched > self.idle_seconds
             ]
             gone = [self._sessions.pop(k) for k in stale]
         for s in gone:

@@ -20,3 +20,15 @@ class Settings(BaseModel):
     data_dir: str | None = None
     #: start the in-process viser server (tests of the pure HTTP API can switch it off)
     viewer: bool = True
+    #: course mode: pages, API and sockets need the course key (app/api/access.py); None = decide by
+    #: ``host`` (bound beyond loopback → course mode) or the env var ROBODYN_COURSE_MODE=1
+    course: bool | None = None
+    #: the course key students enter once (None: ROBODYN_COURSE_KEY, else generated at start)
+    course_key: str | None = None
+    #: the lecturer's key for uploads to the shared library (None: ROBODYN_LECTURER_KEY, else generated)
+    lecturer_key: str | None = None
+    #: Host header names this server answers to besides loopback ("lab.example.edu", "10.0.0.5:8000");
+    #: in course mode also the bound host itself
+    allowed_hosts: list[str] = []
+    #: open lab sessions per client address
+    max_sessions_per_client: int = 20

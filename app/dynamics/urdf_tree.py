@@ -75,8 +75,16 @@ def _floats(where: str, text: str | None, n: int, default: str) -> np.ndarray:
     return v
 
 
+#: the files a mesh reference may name: mesh formats only. The installed share folder holds other
+#: packages' files too (package.xml, cmake, docs) and none of their meshes: so only the robot folders'
+#: meshes resolve (a package.xml handed to the mesh loader cost the robot all its visuals)
+MESH_SUFFIXES = frozenset({".stl", ".dae", ".obj", ".ply", ".glb", ".gltf", ".off", ".3ds"})
+
+
 def _inside(cand: Path, roots: Sequence[Path]) -> Path | None:
     cand = cand.resolve()
+    if cand.suffix.lower() not in MESH_SUFFIXES:
+        return None
     for root in roots:
         if cand.is_relative_to(root) and cand.is_file():
             return cand

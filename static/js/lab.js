@@ -268,7 +268,10 @@ function endSession() {
   if (!lab.session) return;
   lab.socket?.close();
   try {
-    fetch(`/api/sessions/${encodeURIComponent(lab.session.session)}`, { method: "DELETE", keepalive: true });
+    fetch(`/api/sessions/${encodeURIComponent(lab.session.session)}?token=${encodeURIComponent(lab.session.token)}`, {
+      method: "DELETE",
+      keepalive: true,
+    });
   } catch {
     /* the server ends idle sessions itself */
   }
