@@ -1,14 +1,33 @@
 // Number formatting for tables and fields (SI inside, rounded only for display).
+//
+// One number format per language everywhere (lab, stepper, simulation, charts, lessons): German prints a
+// decimal comma (3,905), English a point (3.905). Every formatter takes `lang`; its default is the page's
+// language (`<html lang>`, which js/i18n.js sets and changes with the DE/EN switch).
 
 import { sup } from "./notation.js";
 
 const MINUS = "\u2212";
 
+/** The page's language for numbers: "de" if `<html lang="de">`, else "en". */
+export function pageLang() {
+  return globalThis.document?.documentElement?.lang === "de" ? "de" : "en";
+}
+
+/** The separator between numbers in a list: "; " in German (the comma is the decimal mark), else ", ". */
+export function listSep(lang = pageLang()) {
+  return lang === "de" ? "; " : ", ";
+}
+
+/** A number string written with a point (and ASCII or real minus) in `lang`: the decimal comma for "de". */
+export function localize(s, lang = pageLang()) {
+  return lang === "de" ? String(s).replace(/(\d)\.(\d)/g, "$1,$2") : String(s);
+}
+
 /**
  * Fixed decimals, a real minus sign, no "−0.000"; large or tiny magnitudes in exponent form.
  * `lang` "de" prints a decimal comma (1,250) as the German lessons do; any other value a point.
  */
-export function fmt(v, decimals = 3, lang = "en") {
+export function fmt(v, decimals = 3, lang = pageLang()) {
   if (!Number.isFinite(v)) return String(v);
   const a = Math.abs(v);
   let s;
@@ -19,11 +38,11 @@ export function fmt(v, decimals = 3, lang = "en") {
   }
   if (/^-0\.?0*$/.test(s)) s = s.slice(1);
   s = s.replace("-", MINUS);
-  return lang === "de" ? s.replace(".", ",") : s;
+  return localize(s, lang);
 }
 
 /** A number for TeX: fixed decimals, no "-0.000", "{,}" as the German decimal comma (`lang` "de"). */
-export function texNumber(v, decimals = 3, lang = "en") {
+export function texNumber(v, decimals = 3, lang = pageLang()) {
   if (!Number.isFinite(v)) return String(v);
   let s = Math.abs(v) < 0.5 * 10 ** -decimals ? (0).toFixed(decimals) : v.toFixed(decimals);
   if (/^-0\.?0*$/.test(s)) s = s.slice(1);
@@ -31,7 +50,7 @@ export function texNumber(v, decimals = 3, lang = "en") {
 }
 
 /** About 3 significant digits (for the mass matrix cells). */
-export function fmtSig(v) {
+export function fmtSig(v, lang = pageLang()) {
   if (!Number.isFinite(v)) return String(v);
   const a = Math.abs(v);
   let s;
@@ -42,15 +61,16 @@ export function fmtSig(v) {
   else if (a >= 0.01) s = v.toFixed(3);
   else s = v.toExponential(1);
   if (/^-0\.?0*$/.test(s)) s = s.slice(1);
-  return s.replace("-", MINUS);
+  return localize(s.replace("-", MINUS), lang);
 }
 
-/** A value for an <input type=number>: plain ASCII, trimmed trailing zeros. */
-export function fieldValue(v, decimals) {
+/** A value for a text field: ASCII minus, trimmed trailing zeros, the decimal comma in German
+ * (parseNumber reads both). */
+export function fieldValue(v, decimals, lang = pageLang()) {
   if (!Number.isFinite(v)) return "";
   const s = v.toFixed(decimals);
   const trimmed = s.includes(".") ? s.replace(/0+$/, "").replace(/\.$/, "") : s;
-  return trimmed === "-0" ? "0" : trimmed;
+  return localize(trimmed === "-0" ? "0" : trimmed, lang);
 }
 
 /** Parse what a user typed: accepts a decimal comma (German keyboards). NaN if not a number. */
@@ -61,29 +81,29 @@ export function parseNumber(text) {
 }
 
 /** A number with 4 significant digits, a real minus sign and no "−0" (the stepper's results). */
-export function fmt4(x) {
+export function fmt4(x, lang = pageLang()) {
   if (!Number.isFinite(x)) return String(x);
   if (Math.abs(x) < 5e-13) return "0";
-  let s = Math.abs(x) >= 1e5 || Math.abs(x) < 1e-3 ? sci(x, 3) : String(Number(x.toPrecision(4)));
+  let s = Math.abs(x) >= 1e5 || Math.abs(x) < 1e-3 ? sci(x, 3, "en") : String(Number(x.toPrecision(4)));
   if (s === "-0") s = "0";
-  return s.replace("-", MINUS);
+  return localize(s.replace("-", MINUS), lang);
 }
 
 /** Scientific notation for display: −7.11 × 10⁻¹⁵ (exact zero stays "0"). */
-export function sci(x, digits = 2) {
+export function sci(x, digits = 2, lang = pageLang()) {
   if (!Number.isFinite(x)) return String(x);
   if (x === 0) return "0";
   const [m, e] = x.toExponential(digits).split("e");
-  return `${m.replace("-", MINUS)} × 10${sup(Number(e))}`;
+  return `${localize(m.replace("-", MINUS), lang)} × 10${sup(Number(e))}`;
 }
 
 /** About `digits` significant digits with a real minus sign; tiny or huge magnitudes as sci(). */
-export function sig(v, digits = 4) {
+export function sig(v, digits = 4, lang = pageLang()) {
   if (!Number.isFinite(v)) return String(v);
   if (v === 0) return "0";
   const a = Math.abs(v);
-  if (a >= 1e6 || a < 1e-3) return sci(v, Math.max(0, digits - 1));
-  return String(Number(v.toPrecision(digits))).replace("-", MINUS);
+  if (a >= 1e6 || a < 1e-3) return sci(v, Math.max(0, digits - 1), lang);
+  return localize(String(Number(v.toPrecision(digits))).replace("-", MINUS), lang);
 }
 
 /** An integer with narrow no-break spaces between thousands (1 234 567: never split at a line end). */

@@ -80,7 +80,7 @@ def assert_numbers_match(shown: dict, expected: dict, rtol: float = 1e-9) -> Non
         assert len(got) == len(want), f"{part}: {len(got)} cells, API has {len(want)} joints"
         for i, ((value, text), w) in enumerate(zip(got, want, strict=True)):
             assert close(value, w, rtol), f"{part}[{i}]: page {value!r} != API {w!r}"
-            shown_text = float(text.replace("\u2212", "-"))
+            shown_text = float(text.replace("\u2212", "-").replace(",", "."))  # German: decimal comma
             assert abs(shown_text - w) <= 0.0005 + 1e-12 * abs(w), f"{part}[{i}]: text {text!r} vs {w!r}"
     for i, row in enumerate(expected["mass_matrix"]):
         for j, w in enumerate(row):

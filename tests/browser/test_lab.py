@@ -98,7 +98,8 @@ def test_deep_link_restores_state(page, api, shot):
                 page.locator(f'input[data-kind="{kind}"][data-joint="{i}"]').input_value()
             ) == pytest.approx(v)
     # units=rad: the fields show radians
-    assert page.locator('input[data-field="q"][data-joint="1"]').input_value() == "-0.7"
+    # lang=de: the decimal comma
+    assert page.locator('input[data-field="q"][data-joint="1"]').input_value() == "-0,7"
     assert page.locator(".slider-row.kind-q .unit").first.inner_text() == "rad"
     assert page.locator('[data-units="rad"]').get_attribute("aria-pressed") == "true"
     # parts: only total and gravity ticked, and only their bars drawn

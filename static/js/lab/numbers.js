@@ -6,7 +6,7 @@
 // data-value (full precision, SI). Mass-matrix cells: data-part="mass_matrix", data-joint = row,
 // data-col = column.
 
-import { fmt } from "../format.js";
+import { fmt, localize } from "../format.js";
 import { jointSymbol } from "../joints.js";
 import { tex } from "../math.js";
 import { getLang } from "../i18n.js";
@@ -249,7 +249,7 @@ export function niceCeil(v) {
 
 function fmtTick(v) {
   // ticks are ±scale and ±scale/2 of a 1-2-2.5-5 scale: three significant digits show them exactly
-  return v === 0 ? "0" : String(Number(v.toPrecision(3))).replace("-", "\u2212");
+  return v === 0 ? "0" : localize(String(Number(v.toPrecision(3))).replace("-", "\u2212"));
 }
 
 // RdBu, 5 stops: −1 blue … 0 near-white … +1 red

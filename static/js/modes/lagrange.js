@@ -21,7 +21,7 @@ import { api as http, ApiError } from "../api.js";
 import { tex } from "../math.js";
 import { loadNotation } from "../notation.js";
 import { el, tr, ensureModesCss, copyText } from "./shared/dom.js";
-import { sig, sci, int } from "../format.js";
+import { sig, sci, int, listSep } from "../format.js";
 
 const stringsReady = registerStrings({
   en: {
@@ -479,7 +479,8 @@ class LagrangeMode {
       el("p", { class: "hint", dataset: { diff: "M", value: String(maxM) }, text: `max |ΔM| = ${sci(maxM, 1)}` }));
     const scale = Math.max(1, ...lg.tau.map(Math.abs), ...ne.tau.map(Math.abs));
     const agree = maxDiff <= 1e-9 * scale;
-    const stateText = `θ = (${body.q.map((v) => sig(v, 4)).join(", ")}), θ̇ = (${body.qd.map((v) => sig(v, 4)).join(", ")}), θ̈ = (${body.qdd.map((v) => sig(v, 4)).join(", ")})`;
+    const sep = listSep();
+    const stateText = `θ = (${body.q.map((v) => sig(v, 4)).join(sep)}), θ̇ = (${body.qd.map((v) => sig(v, 4)).join(sep)}), θ̈ = (${body.qdd.map((v) => sig(v, 4)).join(sep)})`;
     this.evalEl.replaceChildren(
       el("div", { class: "card-head" }, tr("h3", "lg.eval.title", t), tr("span", "lg.eval.follow", t, { class: "hint" })),
       el("p", { class: "lg-state", dataset: { lgState: JSON.stringify(body) }, text: stateText }),

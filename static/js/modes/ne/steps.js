@@ -2,7 +2,7 @@
 // The quantities, their order per link (forward) and per frame (backward) and their symbols come from the
 // notation table (`N` = js/notation.js makeNotation/loadNotation).
 
-import { fmt4 } from "../../format.js";
+import { fmt4, pageLang } from "../../format.js";
 
 const MINUS = "\u2212";
 const SUP = "⁰¹²³⁴⁵⁶⁷⁸⁹";
@@ -39,9 +39,11 @@ export function guessIndex(key, n, N) {
 /** A plain-text symbol for lists and titles, e.g. ¹v̇C₁, ²f₂, τ₃. */
 export const plainSymbol = (e, N) => N.symbolPlain(e.quantity, e.index);
 
-/** A value (number, vector, matrix) as KaTeX source with 4 significant digits. */
-export function texValue(v) {
-  const n = (x) => fmt4(x).replace(MINUS, "-").replace(/ × 10(.*)$/, (_, p) => `\\cdot 10^{${unsup(p)}}`);
+/** A value (number, vector, matrix) as KaTeX source with 4 significant digits ("{,}" as the German
+ * decimal comma, so KaTeX sets no space after it). */
+export function texValue(v, lang = pageLang()) {
+  const comma = (s) => (lang === "de" ? s.replace(".", "{,}") : s);
+  const n = (x) => comma(fmt4(x, "en").replace(MINUS, "-").replace(/ × 10(.*)$/, (_, p) => `\\cdot 10^{${unsup(p)}}`));
   if (typeof v === "number") return n(v);
   if (Array.isArray(v) && Array.isArray(v[0])) {
     return `\\begin{bmatrix}${v.map((r) => r.map(n).join(" & ")).join("\\\\ ")}\\end{bmatrix}`;

@@ -10,7 +10,7 @@
 // newest value), data-min / data-max (over the visible window); LogPlot items also data-markers.
 
 import { el } from "./dom.js";
-import { int } from "../../format.js";
+import { fmt, int, localize } from "../../format.js";
 
 const SCRIPT = "/static/vendor/uplot/uPlot.iife.min.js";
 const STYLE = "/static/vendor/uplot/uPlot.min.css";
@@ -47,7 +47,7 @@ function tickText(v, step) {
   let s;
   if (a !== 0 && (a >= 1e5 || a < 1e-3)) s = v.toExponential(1);
   else s = v.toFixed(Math.max(0, Math.min(6, -Math.floor(Math.log10(step || 1) + 1e-9))));
-  return s.replace("-", MINUS);
+  return localize(s.replace("-", MINUS));
 }
 
 /** A y axis wide enough for its longest tick label (uPlot's `size` hook; 11 px font). */
@@ -192,7 +192,7 @@ export class TimePlot {
   }
 
   /** Add a sample (time in s); `format(v, key)` writes the legend's value. */
-  push(t, values, format = (v) => v.toFixed(3)) {
+  push(t, values, format = (v) => fmt(v, 3)) {
     const last = this.data[this.data.length - 1];
     if (last && t < last.t) this.data = []; // time went back: a new run
     if (last && t === last.t) this.data[this.data.length - 1] = { t, v: values };

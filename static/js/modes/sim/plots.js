@@ -8,6 +8,7 @@
 import { t, getLang } from "../../i18n.js";
 import { el } from "../shared/dom.js";
 import { TimePlot } from "../shared/plot.js";
+import { localize } from "../../format.js";
 import { sym } from "./settings.js";
 
 const DEG = 180 / Math.PI;
@@ -25,7 +26,7 @@ const SUB = "₁₂₃₄₅₆₇₈₉";
 /** Fixed decimals without a negative zero. */
 function fixed(v, d) {
   const s = Math.abs(v) < 0.5 * 10 ** -d ? (0).toFixed(d) : v.toFixed(d);
-  return s.replace("-", "\u2212");
+  return localize(s.replace("-", "\u2212"));
 }
 
 export class SimPlots {

@@ -1,6 +1,13 @@
 // The equation of a step, in the lecture's symbols and with the numbers put in, fitted to the panel.
 
 import { tex } from "../../../math.js";
+import { pageLang } from "../../../format.js";
+
+/** The server's numbers equation in the page's number format: "{,}" as the German decimal comma
+ * (digits.digits only, not a length such as 0.5em). */
+export function localTex(source, lang = pageLang()) {
+  return lang === "de" && source ? source.replace(/(\d)\.(\d+)(?![a-zA-Z\d])/g, "$1{,}$2") : source;
+}
 
 /**
  * Fit the equations to the panel's width: shrink a display equation down to 80 %; the numbers
@@ -20,7 +27,7 @@ export function fitEquations(u, e) {
   };
   for (const [node, source, min] of [
     [u.eq, e.latex, 0.75],
-    [u.eqNum, e.latex_numbers, 0.8],
+    [u.eqNum, localTex(e.latex_numbers), 0.8],
   ]) {
     node.classList.remove("wrap");
     tex(node, source, { display: true });
