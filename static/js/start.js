@@ -8,6 +8,7 @@ import { loadNotation } from "./notation.js";
 import { followLang } from "./url.js";
 import { tex } from "./math.js";
 import { parseNumber } from "./format.js";
+import { bindDhExtras, withDhExtras } from "./dh_form.js";
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -236,7 +237,7 @@ function readDh() {
       val[c] = v;
     }
     const lim = joint === "revolute" ? Math.PI / 180 : 1;
-    return {
+    return withDhExtras({
       joint,
       a: val.a,
       alpha_deg: val.alpha,
@@ -246,7 +247,7 @@ function readDh() {
       com: [val.com0, val.com1, val.com2],
       lower: val.lower * lim,
       upper: val.upper * lim,
-    };
+    }, i); // + inertia tensor and friction (js/dh_form.js)
   });
   return {
     dh: {
@@ -284,6 +285,7 @@ function bindAddForm() {
     numberRows();
   });
   $("#dh-example").addEventListener("click", () => loadExample(LECTURE_EXAMPLE));
+  bindDhExtras($("#dh-table"));
   $("#urdf-file").addEventListener("change", async (ev) => {
     const file = ev.target.files?.[0];
     if (!file) return;
