@@ -125,6 +125,8 @@ def test_every_route_sends_its_declared_model(client, openapi):
         )
     for fmt in ("csv", "json", "latex"):
         c("post", f"/api/robots/lecture-2link/rnea/export?format={fmt}", 200, json=STATE)
+    for kind in ("state", "walk", "sim"):
+        c("post", f"/api/robots/lecture-2link/export/html?kind={kind}", 200, json={**STATE, "duration": 0.2})
     user = c("post", "/api/robots", 201, json=DH_ROBOT).json()
     c("get", f"/api/robots/{user['id']}/download", 200)
     c("get", "/api/robots/catalog", 200)

@@ -18,7 +18,7 @@ from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
 from . import access as access_mod
-from . import docs, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
+from . import docs, routes_export, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
 from .security import Guard
@@ -167,6 +167,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     app.include_router(docs.router)
     app.include_router(routes_robots.router)
+    app.include_router(routes_export.router)
     app.include_router(routes_sessions.router)
     app.include_router(routes_methods.router)
     app.include_router(routes_lessons.router)

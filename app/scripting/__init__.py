@@ -41,8 +41,8 @@ def show(robot, state=None, **options):
 
 
 def export_html(robot, path=None, **options) -> str:
-    """One self-contained offline HTML file (see :func:`app.viewer.meshcat_view.export_html`)."""
-    from app.viewer.meshcat_view import export_html as _export
+    """One self-contained offline HTML file (see :func:`app.viewer.meshcat_export.export_html`)."""
+    from app.viewer.meshcat_export import export_html as _export
 
     return _export(robot, path, **options)
 
