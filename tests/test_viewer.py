@@ -414,3 +414,30 @@ def test_camera_specs_are_checked():
     ):
         with pytest.raises(ValueError, match=msg):
             cam.parse_view(bad)
+
+
+def test_every_part_of_a_busy_panda_state_is_its_own_visible_arc(server):
+    """Panda with q̇, q̈ ≠ 0, friction and a tool load: every part is drawn, and every joint whose value
+    is non-zero (> 0.1 % of its scale) gets an arc of at least 1.5 arrowheads, however small next to the
+    gravity (per-part scaling, the default); with one common scale the small parts nearly vanish."""
+    robot = builtin_robot("panda")
+    scene = RobotScene(server.scene, robot, root="/test/busy")
+    try:
+        q = np.asarray(robot.poses["ready"])
+        parts = all_parts(robot, q, np.full(7, 0.5), np.full(7, 1.0))
+        assert all(np.abs(v).max() > 1e-3 for v in parts.values())
+        scene.update(q, parts, {"parts": list(PART_ORDER)})
+        snap = scene.snapshot()
+        for part in PART_ORDER:
+            rows = snap["parts"][part]
+            assert all(r["visible"] for r in rows), part
+            top = max(abs(r["angle"]) for r in rows)
+            assert top >= math.radians(96.0) - 1e-9, (part, math.degrees(top))
+            for r in rows:
+                if abs(r["value"]) > 1e-3 * r["scale"]:  # more than 0.1 % of the part's quarter turn
+                    assert r["drawn_length"] >= 1.5 * scene.layout.head_length - 1e-12, (part, r["joint"])
+        scene.set_scale_mode("common")
+        common = scene.snapshot()["parts"]
+        assert max(abs(r["angle"]) for r in common["friction"]) < math.radians(5.0)  # why per part
+    finally:
+        scene.remove()

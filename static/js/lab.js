@@ -15,6 +15,7 @@ import { LabSocket } from "./lab/socket.js";
 import { JointControls } from "./lab/controls.js";
 import { buildPanel, relabelPanel, syncModelToggles } from "./lab/panel.js";
 import { NumbersPanel } from "./lab/numbers.js";
+import { initView3d } from "./lab/view3d.js";
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -383,6 +384,7 @@ async function main() {
     },
   });
   buildPanel({ lab, send, writeUrl, setInputError });
+  lab.view3d = initView3d({ session: () => lab.session, notation, url: lab.url, writeUrl, parts: () => lab.state.parts });
   applyI18n();
   window.addEventListener("robodyn:lang", onLangChange);
 

@@ -10,13 +10,14 @@
 //   rounding), so a link reproduces its numbers bit for bit.
 // - page keys: lang (i18n.js: this page only), mode (live when missing), embed=1 (the lessons' iframe:
 //   3D view only), viewer=same-origin (load the viewer from this origin), robot (the id when the path has
-//   none).
+//   none), cam (the 3D view's camera: iso|front|side|top or px,py,pz,lx,ly,lz,ux,uy,uz in m) and
+//   scale=common (one scale for all torque parts' arcs; per part when missing): js/lab/view3d.js.
 // - mode keys: owned by one mode each (MODE_KEYS); a mode reads and sets them through the lab's api
 //   (urlKey / setUrlKeys), never through location or history. They leave the URL with their mode.
 // Keys not listed here are not carried along.
 
 export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units"];
-export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot"];
+export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot", "cam", "scale"];
 /** Keys that belong to one lab mode. */
 export const MODE_KEYS = { ne: ["step"] };
 
@@ -110,6 +111,8 @@ export class LabUrl {
     this.embed = p.get("embed");
     this.viewer = p.get("viewer");
     this.robot = p.get("robot");
+    this.cam = p.get("cam"); // the 3D view's camera: a preset or 9 numbers (js/lab/view3d.js)
+    this.scale = p.get("scale"); // the arcs' scale: "common", or per part when missing
     this.modeValues = {};
     for (const key of MODE_KEYS[this.mode] || []) if (p.has(key)) this.modeValues[key] = p.get(key);
   }
@@ -149,6 +152,8 @@ export class LabUrl {
     for (const key of MODE_KEYS[this.mode] || []) if (key in this.modeValues) entries.push([key, this.modeValues[key]]);
     if (this.embed != null) entries.push(["embed", this.embed]);
     if (this.viewer != null) entries.push(["viewer", this.viewer]);
+    if (this.cam != null) entries.push(["cam", this.cam]);
+    if (this.scale != null) entries.push(["scale", this.scale]);
     return queryString(entries);
   }
 
