@@ -142,12 +142,12 @@ BAD_TABLES = [
         "'inertia' is too large",
     ),
     # refused at upload, not at the first /dynamics
-    ({"links": [{**ROW, "a": 1e200}]}, "'a' = 1e+200 is too large"),
-    ({"links": [{**ROW, "d": -1e5}]}, "'d' = -100000 is too large"),
+    ({"links": [{**ROW, "a": 1e200}]}, "'a' = 1e+200 m is too large (at most 1000 m"),
+    ({"links": [{**ROW, "d": -1e5}]}, "'d' = -100000 m is too large"),
     ({"links": [{**ROW, "com": [0, 0, 1e9]}]}, "'com' is too large"),
     ({"links": [{**ROW, "mass": 1e300}]}, "mass = 1e+300 kg is too large"),
     ({"links": [ROW], "gravity": [0, 0, -1e6]}, "'gravity' is too large"),
-    ({"links": [{**ROW, "upper": 1e9}]}, "'upper' = 1e+09 is too large"),
+    ({"links": [{**ROW, "upper": 1e9}]}, "'upper' = 1e+09 rad is too large"),
     ({"links": [ROW], "poses": {"p": [9.0]}}, "pose 'p': joint 1 at 9 is outside the joint limits"),
     # Corke's names: what cannot be modelled is refused, not ignored
     ({"links": [{**ROW, "m": 2.0}]}, "give either 'm' or 'mass'"),

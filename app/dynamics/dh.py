@@ -78,7 +78,7 @@ _ALIASES = {"m": "mass", "r": "com", "I": "inertia"}
 _MOTOR_KEYS = ("Jm", "G", "B", "Tc")
 
 
-def _num(where: str, key: str, value, default=None, bound: float | None = None) -> float:
+def _num(where: str, key: str, value, default=None, bound: float | None = None, unit: str = "") -> float:
     if value is None:
         if default is None:
             raise ModelError(f"{where}: '{key}' is missing")
@@ -89,7 +89,8 @@ def _num(where: str, key: str, value, default=None, bound: float | None = None) 
     if not math.isfinite(v):
         raise ModelError(f"{where}: '{key}' is not finite ({v})")
     if bound is not None and abs(v) > bound:
-        raise ModelError(f"{where}: '{key}' = {v:g} is too large (at most {bound:g} in magnitude)")
+        u = f" {unit}" if unit else ""
+        raise ModelError(f"{where}: '{key}' = {v:g}{u} is too large (at most {bound:g}{u} in magnitude)")
     return v
 
 
@@ -292,17 +293,17 @@ def robot_from_dh(table: Mapping, *, robot_id: str | None = None, motor: bool | 
         if jtype not in ("revolute", "prismatic"):
             raise ModelError(f"{where}: unsupported joint type {jtype!r} (revolute or prismatic)")
         L = limits.MAX_LENGTH
-        a = _num(where, "a", row.get("a"), 0.0, L)
+        a = _num(where, "a", row.get("a"), 0.0, L, "m")
         alpha = (
             math.radians(_num(where, "alpha_deg", row["alpha_deg"], bound=1e4))
             if "alpha_deg" in row
-            else _num(where, "alpha", row.get("alpha"), 0.0, limits.MAX_Q)
+            else _num(where, "alpha", row.get("alpha"), 0.0, limits.MAX_Q, "rad")
         )
-        d = _num(where, "d", row.get("d"), 0.0, L)
+        d = _num(where, "d", row.get("d"), 0.0, L, "m")
         theta = (
             math.radians(_num(where, "theta_deg", row["theta_deg"], bound=1e4))
             if "theta_deg" in row
-            else _num(where, "theta", row.get("theta"), 0.0, limits.MAX_Q)
+            else _num(where, "theta", row.get("theta"), 0.0, limits.MAX_Q, "rad")
         )
         # Corke's offset is added to the joint variable: θ_i = q_i + offset, or d_i = q_i + offset
         offset = _num(where, "offset", row.get("offset"), 0.0, L if jtype == "prismatic" else limits.MAX_Q)
@@ -311,9 +312,9 @@ def robot_from_dh(table: Mapping, *, robot_id: str | None = None, motor: bool | 
         else:
             d += offset
         default_range = math.pi if jtype == "revolute" else 1.0
-        q_bound = L if jtype == "prismatic" else limits.MAX_Q
-        lower = _num(where, "lower", row.get("lower"), -default_range, q_bound)
-        upper = _num(where, "upper", row.get("upper"), default_range, q_bound)
+        q_bound, q_unit = (L, "m") if jtype == "prismatic" else (limits.MAX_Q, "rad")
+        lower = _num(where, "lower", row.get("lower"), -default_range, q_bound, q_unit)
+        upper = _num(where, "upper", row.get("upper"), default_range, q_bound, q_unit)
         if not lower < upper:
             raise ModelError(f"{where}: joint limits need lower < upper, got [{lower}, {upper}]")
         massless = bool(row.get("massless", False))
