@@ -3,17 +3,23 @@
 
 from __future__ import annotations
 
+import importlib.util
+import json
 import re
 import socket
+import sys
+from pathlib import Path
 
 import numpy as np
 import psutil
 import pytest
 from fastapi.testclient import TestClient
 
+import app.check as cli
 import app.scripting as rd
 from app.api.app import create_app
 from app.api.settings import Settings
+from app.check import CheckError
 from app.viewer import meshcat_view, overlays
 
 STATE = {"q": [0.3, -0.4, 0.2, 0.1, 0.5, -0.2], "qd": [0.5, -0.3, 0.2, 0.1, -0.4, 0.3], "qdd": [0.2] * 6}
@@ -131,3 +137,99 @@ def test_the_export_route_sends_one_html_file(client):
         json={"q": [0.3, 0.2], "qd": [0, 0], "qdd": [0, 0], "duration": 99},
     )
     assert bad.status_code == 422
+
+
+# ------------------------------------------------------------------ check(exercise, function)
+
+FIX = Path(__file__).parent / "fixtures" / "exercises"
+
+
+def _module(path: Path):
+    """Import a student's file as a notebook cell would define it (its folder on sys.path, like the
+    CLI's runner)."""
+    if str(path.parent) not in sys.path:
+        sys.path.insert(0, str(path.parent))
+    spec = importlib.util.spec_from_file_location(f"student_{path.stem}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def _planted(tmp_path: Path, src: str, old: str, new: str, name: str) -> Path:
+    text = (FIX / src).read_text()
+    assert old in text
+    (tmp_path / name).write_text(text.replace(old, new))
+    return tmp_path / name
+
+
+def _cli(capsys, exercise: str, path: Path) -> dict:
+    cli.main([exercise, str(path), "--json"])
+    return json.loads(capsys.readouterr().out)
+
+
+def _planted_files(tmp_path):
+    return [
+        ("newton-euler", FIX / "newton_euler_planted_coupling.py", "newton_euler"),
+        (
+            "newton-euler",
+            _planted(
+                tmp_path,
+                "newton_euler_ref.py",
+                "nn = N + R @ nn + np.cross(u_c, F) + np.cross(u, Rf)",
+                "nn = N + R @ nn + np.cross(u_c, F)",
+                "ne_cut.py",
+            ),
+            "newton_euler",
+        ),
+        (
+            "forward-step",
+            _planted(
+                tmp_path,
+                "forward_step_ref.py",
+                "+ 2 * np.cross(w_in, qd * e_z)",
+                "+ np.cross(w_in, qd * e_z)",
+                "step.py",
+            ),
+            "forward_step",
+        ),
+        ("cuboid", FIX / "cuboid_planted_sign.py", None),
+        ("steiner", FIX / "steiner_planted_slide.py", "steiner"),
+    ]
+
+
+def test_notebook_check_names_the_same_first_wrong_step_as_the_cli(tmp_path, capsys):
+    for exercise, path, fname in _planted_files(tmp_path):
+        ref = _cli(capsys, exercise, path)
+        mod = _module(path)
+        given = vars(mod) if fname is None else getattr(mod, fname)
+        res = rd.check(exercise, given)
+        assert not ref["passed"] and not res.passed
+        assert res.message == ref["message"], exercise
+        assert res.where == ref["where"] and res.stepper == ref["stepper"], exercise
+        if ref["stepper"]:
+            assert "step=" in res.stepper_url and res.stepper_url in repr(res)
+    ok = rd.check("newton-euler", _module(FIX / "newton_euler_ref.py").newton_euler)
+    assert ok.passed and ok.cases == _cli(capsys, "newton-euler", FIX / "newton_euler_ref.py")["cases"]
+
+
+def test_notebook_check_reports_unusable_functions():
+    res = rd.check("steiner", lambda I_c, m, u_c: 1 / 0)
+    assert not res.passed and "ZeroDivisionError" in res.message
+    with pytest.raises(CheckError, match="cuboid_inertia_center"):
+        rd.check("cuboid", lambda m, w, l, h: None)
+    with pytest.raises(KeyError, match="newton-euler"):
+        rd.check("nope", print)
+
+
+def test_the_check_view_draws_the_students_vectors_beside_the_reference():
+    mod = _module(FIX / "newton_euler_planted_coupling.py")
+    res = rd.check("newton-euler", mod.newton_euler)
+    mine = res.student_arrays()
+    robot, q, qd, qdd, f_N, _ = res.failing_case()
+    assert robot.id == res.where["robot"] == "puma560" and q.tolist() == res.where["q"]
+    ref = rd.newton_euler(robot, q, qd, qdd, f_N=f_N)
+    assert np.abs(mine["omegad"][1] - ref["omegad"][1]).max() > 1e-6  # the planted error, ²ω̇₂
+    assert np.abs(mine["omega"] - ref["omega"]).max() < 1e-9
+    view = res.view()
+    assert {"reference-omegad-2", "yours-omegad-2"} <= set(view.vectors)
+    assert not np.allclose(view.vectors["reference-omegad-2"][1], view.vectors["yours-omegad-2"][1])

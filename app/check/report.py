@@ -54,6 +54,8 @@ def run_student(path: Path, function: str, calls: list[dict], timeout: float) ->
     """Call ``function(**kwargs)`` from ``path`` for every kwargs in ``calls``, in a separate process
     (``python -I app/check/runner.py``; protocol in :mod:`.runner`). A result is a value or
     ``{"__error__": text}``; raises :class:`CheckError` if the file cannot be run at all."""
+    if isinstance(path, InProcess):  # a function from a notebook: the same calls, in this process
+        return path.run(function, calls)
     req = json.dumps({"file": str(path), "function": function, "calls": calls})
     try:
         proc = subprocess.run(
@@ -74,6 +76,41 @@ def run_student(path: Path, function: str, calls: list[dict], timeout: float) ->
     if not out.get("ok"):
         raise CheckError(out.get("error", "unknown error"))
     return out["results"]
+
+
+class InProcess:
+    """Student functions given as Python objects (``{name: callable}``), called in this process with
+    the runner's conversions (lists of numbers → numpy arrays in, numpy → lists out), so that a
+    check of a notebook's function reports exactly what the CLI reports for the same code."""
+
+    def __init__(self, functions: dict):
+        self.functions = dict(functions)
+
+    def run(self, function: str, calls: list[dict]) -> list:
+        from .runner import _to_arrays, _to_json
+
+        fn = self.functions.get(function)
+        if not callable(fn):
+            raise CheckError(f"the file has no function {function}()")
+        results = []
+        for kwargs in calls:
+            try:
+                results.append(_to_json(fn(**_to_arrays(json.loads(json.dumps(kwargs))))))
+            except NotImplementedError:
+                results.append({"__error__": "NotImplementedError: the function is not implemented yet"})
+            except Exception as exc:
+                results.append({"__error__": _short_error(exc)})
+        return results
+
+
+def _short_error(exc: BaseException) -> str:
+    """'TypeError: … (line N: code)' at the deepest frame outside app/ (the student's code)."""
+    import traceback
+
+    app_dir = str(Path(__file__).resolve().parents[1])
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if not f.filename.startswith(app_dir)]
+    where = f" (line {frames[-1].lineno}: {frames[-1].line})" if frames and frames[-1].line else ""
+    return f"{type(exc).__name__}: {exc}{where}"
 
 
 def _fmt(v) -> str:

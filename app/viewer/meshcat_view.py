@@ -369,24 +369,26 @@ class MeshcatView:
         """The stepper tints the link being computed; meshcat's view leaves the meshes as they are."""
 
     def trace_vectors(self, arrays: dict, q, *, prefix: str, colour=None, quantities=None, ref=None):
-        """Draw forward-pass vectors of a trace (``arrays`` {key: (n, 3)} in frame {i}, link i in row
-        i-1) at the frame origins (ω, ω̇, v̇) or centres of mass (v̇_C, f_C, n_C) in the world; lengths
-        0.3·size for the largest |vector| of each quantity in ``ref`` (default: ``arrays``)."""
+        """Draw trace vectors (``arrays`` {key: (n, 3)} in frame {i}: forward quantities of link i in
+        row i-1, ``f``/``n`` of i = 0 … n-1 in row i) at the frame origins (ω, ω̇, v̇, f, n) or centres
+        of mass (v̇_C, f_C, n_C) in the world; lengths 0.3·size for the largest |vector| of each
+        quantity in ``ref`` (default: ``arrays``)."""
         T = frame_poses(self.robot, np.asarray(q, dtype=float))
         ref = arrays if ref is None else ref
+        n = self.robot.dof
         for qty in quantities or ("omega", "omegad", "vd", "vd_c", "f_c", "n_c"):
             vals = np.asarray(arrays.get(qty, []), dtype=float)
-            if vals.shape != (self.robot.dof, 3):
+            if vals.shape != (n, 3):
                 continue
-            big = float(np.abs(np.linalg.norm(np.asarray(ref[qty], dtype=float), axis=1)).max())
-            for i in range(1, self.robot.dof + 1):
+            big = float(np.linalg.norm(np.asarray(ref[qty], dtype=float), axis=1).max())
+            scale = 0.3 * self.size / big if big > 1e-12 else 0.0
+            for row in range(n):
+                i = row if qty in ("f", "n") else row + 1
                 Ti = T[i]
                 at_com = qty in ("vd_c", "f_c", "n_c")
                 anchor = Ti[:3, :3] @ self.robot.links[i - 1].u_c + Ti[:3, 3] if at_com else Ti[:3, 3]
-                w = Ti[:3, :3] @ vals[i - 1]
-                scale = 0.3 * self.size / big if big > 1e-12 else 0.0
                 c = colour or QUANTITIES[qty].colour
-                self.show_vector(f"{prefix}-{qty}-{i}", anchor, w * scale, colour=c)
+                self.show_vector(f"{prefix}-{qty}-{i}", anchor, Ti[:3, :3] @ vals[row] * scale, colour=c)
 
     # -- Jupyter ----------------------------------------------------------------------------------
     def html(self, height: int = 420) -> str:
