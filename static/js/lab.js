@@ -16,6 +16,8 @@ import { JointControls } from "./lab/controls.js";
 import { buildPanel, relabelPanel, syncModelToggles } from "./lab/panel.js";
 import { NumbersPanel } from "./lab/numbers.js";
 import { initView3d } from "./lab/view3d.js";
+import { SequencePanel } from "./lab/sequence-ui.js";
+import { Presentation } from "./lab/present.js";
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -210,9 +212,52 @@ function scheduleUrl() {
   urlTimer = setTimeout(writeUrl, WRITE_DELAY_MS);
 }
 
+/** A change rests this long (ms) before the URL counts as a state of its own for the browser's Back. */
+const SETTLE_MS = 1000;
+let settleTimer = null;
+
 function writeUrl() {
   clearTimeout(urlTimer);
-  if (lab.state) lab.url.write(`/lab/${encodeURIComponent(lab.robotId)}`, lab.state, getLang());
+  if (!lab.state || !lab.url.write(`/lab/${encodeURIComponent(lab.robotId)}`, lab.state, getLang())) return;
+  clearTimeout(settleTimer);
+  settleTimer = setTimeout(() => lab.url.settle(), SETTLE_MS);
+}
+
+/** The URL now is a state to come Back to (a slider released, a mode chosen, a sequence's step). */
+function settleUrl() {
+  writeUrl();
+  clearTimeout(settleTimer);
+  lab.url.settle();
+}
+
+/**
+ * Show the state of a lab link (a history entry, a lecture sequence's entry): in place for this robot
+ * (sliders, switches, mode and its keys follow and the state is sent), else the other robot's page
+ * is loaded. `push`: the link gets its own history entry (Back returns to the state before).
+ */
+async function showLink(link, { push = true } = {}) {
+  const url = new URL(link, location.origin);
+  const id = decodeURIComponent(url.pathname.replace(/^\/lab\//, "").replace(/\/$/, ""));
+  if (id !== lab.robotId) {
+    const params = new URLSearchParams(url.search);
+    params.set("lang", getLang());
+    location.assign(`${url.pathname}?${params}`);
+    return;
+  }
+  if (push) settleUrl();
+  const { state, problems } = parseState(url.search, lab.robot, defaultState(lab.robot, lab.notation), lab.notation.PART_ORDER);
+  Object.assign(lab.state, state, { label_scale: lab.state.label_scale });
+  lab.inputErrors.clear();
+  renderInputErrors();
+  lab.controls.sync();
+  syncModelToggles();
+  lab.linkProblems = problems;
+  showLinkProblems(problems);
+  lab.url.load(url.search);
+  lab.view3d?.applyUrl?.(); // the camera and the arcs' scale of the link (js/lab/view3d.js)
+  send();
+  await lab.modes.setMode(lab.url.mode);
+  settleUrl();
 }
 
 // ---- sessions -------------------------------------------------------------------------------------
@@ -292,6 +337,8 @@ function onLangChange() {
   lab.controls.relabel();
   lab.numbers.relabel();
   relabelPanel();
+  lab.sequence?.relabel();
+  lab.present?.relabel();
   setConn($("#conn").dataset.state);
   if (lab.serverError) showServerError(lab.serverError.detail);
   for (const el of document.querySelectorAll(".num-field.invalid")) el.dispatchEvent(new Event("input"));
@@ -334,6 +381,47 @@ function bindCopyLink() {
   });
   $("#copy-dialog [data-close]").addEventListener("click", () => ($("#copy-dialog").hidden = true));
   $("#link-problems button").addEventListener("click", () => ($("#link-problems").hidden = true));
+}
+
+// ---- history, lecture sequences, presentation (js/lab/sequence-ui.js, js/lab/present.js) ---------------
+function bindSequences() {
+  lab.sequence = new SequencePanel($("#sequence"), {
+    link: () => lab.modes.api.link(),
+    show: (link) => showLink(link),
+    toast,
+    copyManually: (url) => {
+      $("#copy-url").value = url;
+      $("#copy-dialog").hidden = false;
+      $("#copy-url").select();
+    },
+  });
+  lab.present = new Presentation({
+    sequence: lab.sequence,
+    mode: () => lab.modes.current,
+    setMode: (mode) => {
+      settleUrl();
+      lab.modes.setMode(mode);
+    },
+    setLabelScale: (s) => {
+      if ((lab.state.label_scale ?? 1) === s) return;
+      lab.state.label_scale = s;
+      send();
+    },
+    fit: () => {
+      lab.view3d?.fit?.();
+      return Boolean(lab.view3d?.fit);
+    },
+  });
+  $("#present-btn").addEventListener("click", () => lab.present.toggle());
+  // Back and Forward: the state of that entry, shown in place
+  window.addEventListener("popstate", () => showLink(location.pathname + location.search, { push: false }));
+  // a slider released, a tab chosen: that state is one to come Back to
+  document.addEventListener("change", (ev) => {
+    if (ev.target instanceof HTMLInputElement && ev.target.closest(".panel")) settleUrl();
+  });
+  $("#mode-tabs").addEventListener("click", () => settleUrl(), { capture: true });
+  lab.url.settle(); // the page's first state is written; the user's first change gets its own entry
+  if (lab.url.sequence) lab.sequence.openLink(lab.url.sequence);
 }
 
 // ---- start ----------------------------------------------------------------------------------------
@@ -396,6 +484,7 @@ async function main() {
   if (lab.url.embed === "1") document.body.classList.add("embed");
   lab.modes.setMode(lab.url.mode);
   $("#lab").setAttribute("aria-busy", "false");
+  bindSequences();
   window.addEventListener("pagehide", (ev) => {
     if (!ev.persisted) endSession();
   });

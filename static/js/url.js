@@ -1,23 +1,30 @@
 // Every key of the lab's URL, in one place (docs/LAB_PROTOCOL.md, "Pages"): reading, defaults, writing.
 //
 //   /lab/{robot}?q=0.1,0.2&qd=0,0&qdd=0,0&g=1&fr=1&fN=0,0,0&nN=0,0,0
-//     &parts=total,inertial,coriolis,gravity,friction&units=deg&lang=de
-//     &mode=ne&step=forward.vd.1&embed=1&viewer=same-origin
+//     &parts=total,inertial,coriolis,gravity,friction&frames=0&vectors=0&units=deg&lang=de
+//     &mode=ne&step=forward.vd.1&embed=1&viewer=same-origin&sequence=…
 //
 // - state keys: q, qd, qdd in SI (rad, m, rad/s, …), g/fr gravity and friction on (1) or off (0), fN/nN the
-//   tool load in frame {n}, parts the torque parts drawn, units deg|rad for display. Missing keys take the
+//   tool load in frame {n}, parts the torque parts drawn, frames/vectors the DH frames and the vectors
+//   ⁱu_{i+1}, ⁱu_Ci drawn (1) or not (0), units deg|rad for display. Missing keys take the
 //   defaults given by the caller (lab/state.js defaultState); values are kept exactly as parsed (no
 //   rounding), so a link reproduces its numbers bit for bit.
 // - page keys: lang (i18n.js: this page only), mode (live when missing), embed=1 (the lessons' iframe:
 //   3D view only), viewer=same-origin (load the viewer from this origin), robot (the id when the path has
-//   none), cam (the 3D view's camera: iso|front|side|top or px,py,pz,lx,ly,lz,ux,uy,uz in m) and
-//   scale=common (one scale for all torque parts' arcs; per part when missing): js/lab/view3d.js.
+//   none), sequence (a lecture sequence given as a link, js/lab/sequence.js: read once, then dropped),
+//   cam (the 3D view's camera: iso|front|side|top or px,py,pz,lx,ly,lz,ux,uy,uz in m) and scale=common
+//   (one scale for all torque parts' arcs; per part when missing): js/lab/view3d.js.
 // - mode keys: owned by one mode each (MODE_KEYS); a mode reads and sets them through the lab's api
 //   (urlKey / setUrlKeys), never through location or history. They leave the URL with their mode.
 // Keys not listed here are not carried along.
+//
+// History: the lab writes the URL while the user works (replaceState); a change after the URL settled
+// (a slider released, a pause, a mode switch, a step of a lecture sequence: LabUrl.settle) gets a new
+// history entry (pushState), so the browser's Back returns to the previous settled state. The
+// lessons' embedded lab (embed=1) never pushes: its entries would be the lesson page's history.
 
-export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "units"];
-export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot", "cam", "scale"];
+export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "frames", "vectors", "units"];
+export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot", "sequence", "cam", "scale"];
 /** Keys that belong to one lab mode. */
 export const MODE_KEYS = { ne: ["step"] };
 
@@ -70,6 +77,8 @@ export function parseState(search, robot, defaults, partOrder) {
   vector("nN", 3);
   if (params.has("g")) state.gravity_on = params.get("g") !== "0";
   if (params.has("fr")) state.friction_on = params.get("fr") !== "0";
+  if (params.has("frames")) state.frames = params.get("frames") === "1";
+  if (params.has("vectors")) state.vectors = params.get("vectors") === "1";
   if (params.has("parts")) {
     const names = params.get("parts").split(",").map((s) => s.trim()).filter(Boolean);
     for (const name of names) {
@@ -94,6 +103,8 @@ export function stateEntries(state) {
     ["fN", state.fN.map(num).join(",")],
     ["nN", state.nN.map(num).join(",")],
     ["parts", state.parts.join(",")],
+    ["frames", state.frames ? "1" : "0"],
+    ["vectors", state.vectors ? "1" : "0"],
     ["units", state.units],
   ];
 }
@@ -107,14 +118,27 @@ export function queryString(entries) {
 export class LabUrl {
   constructor(search = location.search) {
     const p = new URLSearchParams(search);
-    this.mode = p.get("mode") || "live";
     this.embed = p.get("embed");
     this.viewer = p.get("viewer");
     this.robot = p.get("robot");
+    this.sequence = p.get("sequence"); // read once by the lab (js/lab/sequence.js), never written back
+    this.settled = false; // the page's first URL is written in place
+    this.load(search);
+  }
+
+  /** Take the view, the mode and its keys from `search` (a history entry or a sequence's link shown). */
+  load(search) {
+    const p = new URLSearchParams(search);
     this.cam = p.get("cam"); // the 3D view's camera: a preset or 9 numbers (js/lab/view3d.js)
     this.scale = p.get("scale"); // the arcs' scale: "common", or per part when missing
+    this.mode = p.get("mode") || "live";
     this.modeValues = {};
     for (const key of MODE_KEYS[this.mode] || []) if (p.has(key)) this.modeValues[key] = p.get(key);
+  }
+
+  /** The URL shown is a state worth going Back to: the next change opens a new history entry. */
+  settle() {
+    this.settled = true;
   }
 
   /** The lab's mode changed: the old mode's keys leave the URL. */
@@ -157,8 +181,16 @@ export class LabUrl {
     return queryString(entries);
   }
 
-  /** Write the URL (history.replaceState; the hash stays). */
+  /**
+   * Write the URL (the hash stays): a new history entry (pushState) for the first change after
+   * settle(), else in place (replaceState). Returns whether the URL changed.
+   */
   write(path, state, lang) {
-    history.replaceState(history.state, "", path + this.query(state, lang) + location.hash);
+    const url = path + this.query(state, lang) + location.hash;
+    if (url === location.pathname + location.search + location.hash) return false;
+    if (this.settled && this.embed !== "1") history.pushState({ robodyn: true }, "", url);
+    else history.replaceState(history.state, "", url);
+    this.settled = false;
+    return true;
   }
 }

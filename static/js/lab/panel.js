@@ -102,10 +102,19 @@ function buildUnits() {
   sync();
 }
 
-/** The gravity/friction switches and tool-load fields from the state (after a mode changed it). */
+/** The switches, tool-load fields, drawn parts and units from the state (a mode or a link changed it). */
 export function syncModelToggles() {
   $("#gravity-on").checked = lab.state.gravity_on;
   $("#friction-on").checked = lab.state.friction_on;
+  $("#frames-on").checked = lab.state.frames;
+  $("#vectors-on").checked = lab.state.vectors;
+  for (const input of document.querySelectorAll("#part-checks [data-part-toggle]")) {
+    input.checked = lab.state.parts.includes(input.dataset.partToggle);
+  }
+  for (const b of document.querySelectorAll("#units-switch [data-units]")) {
+    b.setAttribute("aria-pressed", String(b.dataset.units === lab.state.units));
+  }
+  renderLegend();
   for (const input of document.querySelectorAll("#fN input, #nN input")) {
     input.value = String(lab.state[input.dataset.field][Number(input.dataset.index)]);
     input.classList.remove("invalid");

@@ -55,6 +55,12 @@ export function stateMessage(state, seq) {
     gravity_on: state.gravity_on,
     friction_on: state.friction_on,
     tool_load: { force: state.fN.slice(), moment: state.nN.slice() },
-    overlays: { parts: state.parts.slice(), frames: state.frames, vectors: state.vectors },
+    overlays: {
+      parts: state.parts.slice(),
+      frames: state.frames,
+      vectors: state.vectors,
+      // the 3D labels' size in the presentation mode (js/lab/present.js); not part of the link
+      ...(state.label_scale && state.label_scale !== 1 ? { label_scale: state.label_scale } : {}),
+    },
   };
 }

@@ -183,5 +183,13 @@ export function initView3d(host) {
   });
   window.addEventListener("robodyn:lang", relabel);
   relabel();
-  return { fit: () => send({ camera: "fit" }), setPreset, refresh };
+  /** The view of the URL keys cam and scale, after the lab loaded another state (Back, a sequence). */
+  function applyUrl() {
+    const body = { scale: host.url.scale === "common" ? "common" : "part" };
+    const c = parseCamera(host.url.cam);
+    body.camera = c || "iso";
+    lastCam = null;
+    return send(body);
+  }
+  return { fit: () => send({ camera: "fit" }), setPreset, refresh, applyUrl };
 }
