@@ -354,6 +354,8 @@ def test_a_state_beyond_the_joint_limits_shows_numbers_and_a_warning(page, api, 
     line.wait_for(state="visible")
     assert warning in line.inner_text(), line.inner_text()
     assert page.locator("#state-warnings li").count() == 1
+    marked = page.locator(".num-field.beyond-limit")
+    assert marked.count() == 1 and marked.get_attribute("data-joint") == "2"
     assert page.locator("#error-line").is_hidden()
     assert not page.locator("#numbers").evaluate("el => el.classList.contains('stale')")
     shot(page, f"beyond-limits-{lang}")
@@ -361,6 +363,7 @@ def test_a_state_beyond_the_joint_limits_shows_numbers_and_a_warning(page, api, 
     page.locator('input[data-field="q"][data-joint="2"]').fill("-3.141593")
     settled(page)
     line.wait_for(state="hidden")
+    assert page.locator(".num-field.beyond-limit").count() == 0
 
 
 def test_the_robots_notes_beside_its_name(page, api, shot):

@@ -3,7 +3,7 @@
 // - the state's `warnings` (a `dynamics` message's field, e.g. "joint 3: q = 3.1416 rad is outside the
 //   joint's range …"): the server computes the dynamics at any finite state, the joint limits only bound
 //   the sliders, so a state from a link or after a simulation shows its numbers and this orange line
-//   (`#state-warnings`, one `li[data-warning]` per joint);
+//   (`#state-warnings`, one `li[data-warning]` per joint; that joint's q field gets `.beyond-limit`);
 // - the robot's `notes` and `warnings` (GET /api/robots/{id}: "joints off the chain locked", "mesh not
 //   found", "motor model on" …): a small info button beside the robot's name (`#robot-info`, the count
 //   of both, warnings in orange) that opens a list (`#robot-info-pop`, `li[data-kind=note|warning]`).
@@ -104,6 +104,19 @@ export class LabNotices {
     );
     this.line.querySelector(".sw-head").textContent = t("lab.state_warnings");
     this.line.hidden = this.state.length === 0;
+    // the text field of each joint beyond its range is marked too (its slider stops at the limit)
+    const beyond = new Map();
+    for (const w of this.state) {
+      const m = /^joint (\d+): q = /.exec(w);
+      if (m) beyond.set(Number(m[1]) - 1, translateDetail(w));
+    }
+    for (const field of document.querySelectorAll('.num-field[data-field="q"]')) {
+      const text = beyond.get(Number(field.dataset.joint));
+      field.classList.toggle("beyond-limit", text !== undefined);
+      if (text !== undefined) field.title = text;
+      else if (field.classList.contains("was-beyond")) field.removeAttribute("title");
+      field.classList.toggle("was-beyond", text !== undefined);
+    }
   }
 
   relabel() {
