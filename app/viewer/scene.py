@@ -439,6 +439,16 @@ class RobotScene:
                 "parts": parts,
                 "frames": frames,
                 "vectors": vectors,
+                # the robot's visual pieces as added to the scene (URDF meshes or the DH shapes)
+                "meshes": [
+                    {
+                        "node": h.name,
+                        "role": p.role,
+                        "vertices": len(p.mesh.vertices),
+                        "faces": len(p.mesh.faces),
+                    }
+                    for h, p in zip(self._meshes, robot_pieces(self.robot), strict=True)
+                ],
                 **self._trace.snapshot(),
             }
 

@@ -52,16 +52,18 @@ export async function api(path, { method = "GET", body, signal } = {}) {
 }
 
 // ---- robots added by the user -------------------------------------------------------------------
-// localStorage["robodyn.userRobots"] = [{id, name, dof, joints, definition: {urdf}|{dh}, added}]
-// The server keeps user robots in memory only: after a restart their ids are unknown (404), and the
-// stored definition is sent again; the server answers with a new id, which replaces the old one.
+// localStorage["robodyn.userRobots"] = [{id, name, dof, joints, definition: {urdf}|{dh}|null, added}]
+// The server keeps user robots in its data folder under an id derived from their definition, so a link
+// works after a restart. Should a server not know one (another data folder), the stored definition is
+// sent again as a fallback; the same definition gives the same id, so nothing is duplicated. A robot
+// uploaded as a package (zip or folder) is not stored here (definition null): its download is the file.
 
 const USER_KEY = "robodyn.userRobots";
 
 export function loadUserRobots() {
   try {
     const list = JSON.parse(localStorage.getItem(USER_KEY) || "[]");
-    return Array.isArray(list) ? list.filter((r) => r && r.id && r.definition) : [];
+    return Array.isArray(list) ? list.filter((r) => r && r.id && (r.definition || r.package)) : [];
   } catch {
     return [];
   }
@@ -79,19 +81,56 @@ export function findUserRobot(id) {
   return loadUserRobots().find((r) => r.id === id || (r.previousIds || []).includes(id)) || null;
 }
 
-/** POST /api/robots and remember the robot; returns the stored entry. */
-export async function addUserRobot(definition) {
-  const robot = await api("/api/robots", { method: "POST", body: definition });
+function remember(robot, definition) {
   const entry = {
     id: robot.id,
     name: robot.name,
     dof: robot.dof,
     joints: robot.joints,
-    definition,
+    definition: definition ?? null,
+    package: !definition,
     added: new Date().toISOString(),
   };
   saveUserRobots([entry, ...loadUserRobots().filter((r) => r.id !== entry.id)]);
   return entry;
+}
+
+/** POST /api/robots and remember the robot; returns {entry, robot} (robot: the server's reply with
+ * notes, warnings and the chain). */
+export async function addUserRobot(definition) {
+  const robot = await api("/api/robots", { method: "POST", body: definition });
+  return { entry: remember(robot, definition), robot };
+}
+
+/**
+ * Upload a description package: `files` = [{file, path}] (a .zip, a downloaded robot, or a folder's
+ * files with their paths in the folder) as multipart/form-data; `tip`: the chain's tip link.
+ * Returns {entry, robot} like addUserRobot.
+ */
+export async function uploadUserRobot(files, { tip } = {}) {
+  const form = new FormData();
+  for (const { file, path } of files) form.append("file", file, path || file.name);
+  if (tip) form.append("tip", tip);
+  let res;
+  try {
+    res = await fetch("/api/robots", { method: "POST", body: form });
+  } catch (exc) {
+    throw new ApiError(0, exc.message || "network error");
+  }
+  const text = await res.text();
+  let data = null;
+  try {
+    data = text ? JSON.parse(text) : null;
+  } catch {
+    data = { detail: text.slice(0, 300) };
+  }
+  if (!res.ok) throw new ApiError(res.status, formatDetail(data?.detail) || `HTTP ${res.status}`);
+  return { entry: remember(data, null), robot: data };
+}
+
+/** The URL of a user robot's one-file download (a zip with URDF and meshes, or its DH table). */
+export function downloadUrl(id) {
+  return `/api/robots/${encodeURIComponent(id)}/download`;
 }
 
 export function removeUserRobot(id) {
@@ -122,7 +161,7 @@ export async function ensureRobot(id) {
     return { robot: await api(`/api/robots/${encodeURIComponent(id)}`), id, reposted: false };
   } catch (exc) {
     const entry = exc instanceof ApiError && exc.status === 404 ? findUserRobot(id) : null;
-    if (!entry) throw exc;
+    if (!entry || !entry.definition) throw exc;
     if (entry.id !== id) {
       // an old alias: the entry was re-sent already, try its current id first
       try {

@@ -1,7 +1,19 @@
 // The start page: robots from GET /api/robots, lessons if GET /api/lessons answers, the language
-// switch, and "Add your own robot" (URDF or DH table → POST /api/robots, kept in localStorage).
+// switch, "More robots" (GET /api/robots/catalog: example-robot-data's arms, loaded on first use) and
+// "Add your own robot" (URDF, DH table, or a package as a folder or .zip → POST /api/robots; the server
+// keeps it under a content-derived id; the reply's notes, warnings and candidate tips are shown).
 
-import { api, ApiError, addUserRobot, ensureRobot, loadUserRobots, removeUserRobot } from "./api.js";
+import {
+  api,
+  ApiError,
+  addUserRobot,
+  downloadUrl,
+  ensureRobot,
+  loadUserRobots,
+  removeUserRobot,
+  uploadUserRobot,
+} from "./api.js";
+import { bindPackagePanel, describe } from "./upload.js";
 import { initI18n, t, getLang, bindLangButtons, apply as applyI18n } from "./i18n.js";
 import { jointIcon, jointString } from "./joints.js";
 import { loadNotation } from "./notation.js";
@@ -12,7 +24,17 @@ import { bindDhExtras, withDhExtras } from "./dh_form.js";
 
 const $ = (sel) => document.querySelector(sel);
 
-const page = { robots: [], details: {}, lessons: null, mine: [], reposted: new Set(), notation: null };
+const page = {
+  robots: [],
+  details: {},
+  lessons: null,
+  mine: [],
+  reposted: new Set(),
+  notation: null,
+  catalog: [],
+  pkgFiles: null, // [{file, path}] chosen in the Package tab
+  last: null, // what was sent last: {definition} or {files}, to send again with another tip
+};
 
 // ---- hero equation: each part in its colour -----------------------------------------------------
 function renderEquation() {
@@ -70,9 +92,58 @@ function robotCard(robot, { user = false, reposted = false } = {}) {
       removeUserRobot(robot.id);
       renderMine();
     });
-    a.append(rm);
+    const dl = document.createElement("button");
+    dl.type = "button";
+    dl.className = "link-btn download";
+    dl.textContent = t("add.download");
+    dl.title = t("add.download_title");
+    dl.addEventListener("click", (ev) => {
+      ev.preventDefault();
+      ev.stopPropagation();
+      const link = document.createElement("a");
+      link.href = downloadUrl(robot.id);
+      link.download = "";
+      document.body.append(link);
+      link.click();
+      link.remove();
+    });
+    a.append(dl, rm);
   }
   return a;
+}
+
+function catalogCard(entry) {
+  const a = document.createElement("a");
+  a.className = "robot-card more";
+  a.href = `/lab/${encodeURIComponent(entry.id)}`;
+  a.dataset.robot = entry.id;
+  a.innerHTML = `
+    <div class="card-top"><h3 class="robot-name"></h3></div>
+    <div class="meta"><span class="dof"></span><span class="badge subtle maker"></span></div>
+    <p class="desc"><code class="file"></code></p>
+    <span class="cta">${t("start.open_lab")} <span aria-hidden="true">→</span></span>`;
+  a.querySelector(".robot-name").textContent = entry.name;
+  a.querySelector(".dof").textContent = t("start.dof", { n: entry.dof });
+  const maker = a.querySelector(".maker");
+  maker.textContent = entry.maker;
+  maker.hidden = !entry.maker;
+  a.querySelector(".file").textContent = entry.file.split("/").pop();
+  a.title = entry.file;
+  return a;
+}
+
+function renderCatalog() {
+  $("#more-section").hidden = page.catalog.length === 0;
+  $("#more-grid").replaceChildren(...page.catalog.map(catalogCard));
+}
+
+async function loadCatalog() {
+  try {
+    page.catalog = await api("/api/robots/catalog");
+  } catch {
+    page.catalog = []; // an older server: no catalog, no section
+  }
+  renderCatalog();
 }
 
 function renderRobots() {
@@ -118,7 +189,8 @@ async function loadRobots() {
 }
 
 async function checkMine() {
-  // robots of this browser the server forgot (it keeps them in memory only): send them again
+  // robots of this browser a server does not know (another data folder): send them again; the same
+  // definition gives the same id, so this never duplicates one
   for (const entry of loadUserRobots()) {
     try {
       const { id, reposted } = await ensureRobot(entry.id);
@@ -295,10 +367,15 @@ function bindAddForm() {
   $("#add-form").addEventListener("submit", async (ev) => {
     ev.preventDefault();
     showAddError("");
+    $("#add-messages").hidden = true;
+    $("#tip-row").hidden = true;
     const mode = document.querySelector('[data-tab][aria-selected="true"]').dataset.tab;
     let definition;
     try {
-      if (mode === "urdf") {
+      if (mode === "package") {
+        if (!page.pkgFiles?.length) throw new Error(t("add.pkg.empty"));
+        definition = null;
+      } else if (mode === "urdf") {
         const text = $("#urdf-text").value.trim();
         if (!text) throw new Error(t("add.empty_urdf"));
         definition = { urdf: text };
@@ -309,27 +386,81 @@ function bindAddForm() {
       showAddError(exc.message);
       return;
     }
-    const submit = $("#add-submit");
-    submit.disabled = true;
-    $("#add-busy").hidden = false;
-    try {
-      const entry = await addUserRobot(definition);
-      const ok = $("#add-success");
-      ok.replaceChildren();
-      ok.append(document.createTextNode(t("add.success", { name: entry.name, dof: entry.dof }) + " "));
-      const link = document.createElement("a");
-      link.href = `/lab/${encodeURIComponent(entry.id)}`;
-      link.textContent = `${t("start.open_lab")} →`;
-      ok.append(link);
-      ok.hidden = false;
-      renderMine();
-    } catch (exc) {
-      showAddError(t("add.error", { detail: exc instanceof ApiError ? exc.detail : exc.message }));
-    } finally {
-      submit.disabled = false;
-      $("#add-busy").hidden = true;
-    }
+    await send(definition ? { definition } : { files: page.pkgFiles });
   });
+  $("#tip-select").addEventListener("change", (ev) => {
+    if (page.last) send({ ...page.last, tip: ev.target.value });
+  });
+  bindPackagePanel({
+    zone: $("#drop-zone"),
+    fileInput: $("#pkg-file"),
+    folderInput: $("#pkg-folder"),
+    onFiles: (files) => {
+      page.pkgFiles = files;
+      $("#pkg-info").textContent = describe(files, t);
+      showAddError("");
+    },
+  });
+}
+
+/** POST the robot ({definition} as JSON or {files} as a package; `tip` for a tree) and show the reply. */
+async function send({ definition, files, tip }) {
+  const submit = $("#add-submit");
+  submit.disabled = true;
+  $("#add-busy").hidden = false;
+  try {
+    const { entry, robot } = files
+      ? await uploadUserRobot(files, { tip })
+      : await addUserRobot(tip ? { ...definition, tip } : definition);
+    page.last = files ? { files } : { definition };
+    const ok = $("#add-success");
+    ok.replaceChildren();
+    ok.append(document.createTextNode(t("add.success", { name: entry.name, dof: entry.dof }) + " "));
+    const link = document.createElement("a");
+    link.href = `/lab/${encodeURIComponent(entry.id)}`;
+    link.textContent = `${t("start.open_lab")} →`;
+    ok.append(link);
+    ok.hidden = false;
+    showMessages(robot);
+    renderMine();
+  } catch (exc) {
+    showAddError(t("add.error", { detail: exc instanceof ApiError ? exc.detail : exc.message }));
+  } finally {
+    submit.disabled = false;
+    $("#add-busy").hidden = true;
+  }
+}
+
+/** The server's notes (what it decided) and warnings (what is not drawn), and the tip choice of a tree. */
+function showMessages(robot) {
+  const list = $("#add-messages");
+  const items = [
+    ...(robot.warnings || []).map((text) => ["warning", text]),
+    ...(robot.notes || []).map((text) => ["note", text]),
+  ];
+  list.replaceChildren(
+    ...items.map(([kind, text]) => {
+      const li = document.createElement("li");
+      li.className = kind;
+      li.dataset.kind = kind;
+      const tag = document.createElement("strong");
+      tag.textContent = `${t(`add.msg.${kind}`)}: `;
+      li.append(tag, document.createTextNode(text));
+      return li;
+    }),
+  );
+  list.hidden = items.length === 0;
+  const tips = robot.chain?.tips || [];
+  const select = $("#tip-select");
+  select.replaceChildren(
+    ...tips.map((name) => {
+      const o = document.createElement("option");
+      o.value = o.textContent = name;
+      return o;
+    }),
+  );
+  if (tips.length) select.value = robot.chain.tip;
+  $("#tip-row").hidden = tips.length < 2;
 }
 
 // ---- start --------------------------------------------------------------------------------------
@@ -345,12 +476,13 @@ async function main() {
     renderEquation();
     renderRobots();
     renderMine();
+    renderCatalog();
     renderLessons();
     numberRows();
     applyI18n();
   });
   renderMine();
-  await Promise.all([loadRobots(), loadLessons(), checkMine()]);
+  await Promise.all([loadRobots(), loadCatalog(), loadLessons(), checkMine()]);
 }
 
 main().catch((exc) => {

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 import urllib.error
 import urllib.request
@@ -52,11 +54,13 @@ def base_url():
     if not (ROOT / "app" / "__main__.py").exists():
         pytest.skip("app/__main__.py does not exist yet: no server to test against")
     port = _free_port()
+    data_dir = Path(tempfile.mkdtemp(prefix="robodyn-browser-data-"))
     log = ARTIFACTS / "server.log"
     ARTIFACTS.mkdir(exist_ok=True)
     with log.open("w") as out:
         proc = subprocess.Popen(
-            [sys.executable, "-m", "app", "serve", "--port", str(port)],
+            # user robots go to a fresh data folder (never the user's own)
+            [sys.executable, "-m", "app", "serve", "--port", str(port), "--data", str(data_dir)],
             cwd=ROOT,
             stdout=out,
             stderr=subprocess.STDOUT,
@@ -84,6 +88,7 @@ def base_url():
             proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
             proc.kill()
+        shutil.rmtree(data_dir, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
