@@ -89,11 +89,12 @@ class Result:
     def _repr_html_(self) -> str:
         rep = self.report
         colour = "#1a7f37" if rep.passed else "#cf222e"
-        link = f' — <a href="{html.escape(self.stepper_url)}" target="_blank">open the stepper there</a>'
+        url = self.stepper_url
+        link = f' — <a href="{html.escape(url)}" target="_blank">open the stepper there</a>' if url else ""
         return (
             f'<div><b style="color:{colour}">{"PASS" if rep.passed else "FAIL"}</b> {rep.exercise}: '
             f"<pre style='display:inline;white-space:pre-wrap'>{html.escape(rep.message)}</pre>"
-            f"{link if rep.stepper else ''}</div>"
+            f"{link}</div>"
         )
 
     def failing_case(self):
