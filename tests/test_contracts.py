@@ -150,6 +150,7 @@ def test_every_route_sends_its_declared_model(client, openapi):
     c("post", "/api/lessons/widgets/geometry", 200, json={"q": [0.1, 0.2]})
     c("post", "/api/lessons/widgets/mass-matrix", 200, json={"q": [0.1, 0.2], "qd": [0.3, 0.0]})
     c("get", "/api/lessons/widgets/opcounts?n_max=4", 200)
+    c("post", "/api/lessons/symbolic/preview", 200, json={"text": "m2 a2^2/4", "symbols": ["m2", "a2"]})
     every = {(m, p) for p, ops in openapi["paths"].items() for m in ops}
     assert every - seen == set(), "routes without a contract check"
 
@@ -174,6 +175,8 @@ def test_errors_are_detail_strings_with_documented_codes(client, openapi):
     c("post", "/api/robots/lecture-2link/rnea", 422, json={"q": [0.1]})  # pydantic's check, our message
     c("post", "/api/robots/lecture-2link/lagrange", 422, json={**STATE, "friction": [1, 1]})
     c("get", "/api/opcounts?n_max=99", 422)
+    r = c("post", "/api/lessons/symbolic/preview", 422, json={"text": "__import__('os')", "symbols": ["m1"]})
+    assert "_" in r.json()["detail"]
     c("post", "/api/robots", 422, json={"dh": {"links": "nope"}})
     big = {"urdf": "x" * 4_100_000}
     r = c(

@@ -15,6 +15,7 @@ from app.api.settings import Settings
 from app.dynamics.decomposition import decompose
 from app.dynamics.library import builtin_robot
 from app.lessons import content, exercise_types, exercises
+from app.lessons.symbolic import check as symbolic
 from app.lessons.units import FAMILIES, AnswerError, to_si
 
 SPECS = [s for lesson in content.load_lessons() for s in lesson.exercises]
@@ -46,6 +47,11 @@ def answer_for(
         return {"choice": list(inst.correct)}
     if spec.kind == "ordering":
         return {"order": list(inst.correct)}
+    if spec.kind == "symbolic":  # the reference in the parser's grammar, or a formula given as text
+        return {
+            f.key: {"value": (overrides or {}).get(f.key, symbolic.plain(f.reference)), "unit": ""}
+            for f in inst.fields
+        }
     out = {}
     for f in inst.fields:
         u = unit if unit is not None and unit in FAMILIES[f.family] else f.unit
@@ -80,6 +86,12 @@ def test_reference_accepted_wrong_rejected(spec):
             order[0], order[1] = order[1], order[0]
             r = run(inst, {"order": order})
             assert "1" in r["message"]
+        elif spec.kind == "symbolic":
+            f = inst.fields[-1]
+            r = run(
+                inst, answer_for(inst, overrides={f.key: f"({symbolic.plain(f.reference)})*13/10 + 7/10"})
+            )
+            assert not r["fields"][f.key]["correct"] and r["fields"][f.key]["message"]
         else:
             answer = answer_for(inst, scale=1.0)
             f = inst.fields[-1]
@@ -92,7 +104,9 @@ def test_reference_accepted_wrong_rejected(spec):
 
 
 @pytest.mark.parametrize(
-    "spec", [s for s in SPECS if s.kind not in ("choice", "ordering")], ids=lambda s: f"{s.lesson}/{s.id}"
+    "spec",
+    [s for s in SPECS if s.kind not in ("choice", "ordering", "symbolic")],
+    ids=lambda s: f"{s.lesson}/{s.id}",
 )
 def test_tolerance_and_other_units(spec):
     inst = exercises.make_instance(spec, SEEDS[0])
@@ -134,6 +148,8 @@ def test_hints_then_the_solution(spec):
         if spec.kind == "choice"
         else {"order": list(reversed(inst.correct))}
         if spec.kind == "ordering"
+        else answer_for(inst, overrides={f.key: f"{symbolic.plain(f.reference)} + 100" for f in inst.fields})
+        if spec.kind == "symbolic"
         else answer_for(
             inst, overrides={f.key: np.asarray(f.reference, dtype=float) + 100.0 for f in inst.fields}
         )
@@ -236,6 +252,9 @@ def test_http_views_hide_the_reference_and_check_on_the_server(client):
         for h in spec.hints:
             assert h.de[:30] not in text
         for f in inst.fields:
+            if f.symbols:
+                assert symbolic.plain(f.reference) not in text or f.reference == 0
+                continue
             for x in np.ravel(np.asarray(f.reference, dtype=float)):
                 if abs(x) > 1e-6:
                     assert repr(float(x)) not in text

@@ -285,6 +285,12 @@ class CheckResult(Out):
     reference: Any = None
 
 
+class SymbolicPreview(Out):
+    """A typed formula in LaTeX, as the lessons' parser reads it."""
+
+    latex: str
+
+
 class CuboidResponse(Out):
     I_corner: list[list[float]]
     I_center: list[list[float]]

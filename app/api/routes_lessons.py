@@ -16,6 +16,9 @@ from pydantic import BaseModel, Field
 
 from app.lessons import content, exercises, render, widgets
 from app.lessons.exercises import SEED_RE
+from app.lessons.symbolic.check import preview as symbolic_preview
+from app.lessons.ui import t as ui_text
+from app.lessons.units import AnswerError
 
 from .responses import (
     CheckResult,
@@ -25,6 +28,7 @@ from .responses import (
     LessonSummary,
     LessonView,
     MassMatrixResponse,
+    SymbolicPreview,
     WidgetOpCountRow,
     errors,
 )
@@ -177,6 +181,27 @@ def check_exercise(lesson_id: LessonId, exercise_id: ExerciseId, body: CheckRequ
     spec = _spec(_lesson(lesson_id), exercise_id)
     inst = exercises.make_instance(spec, body.seed)
     return exercises.check(inst, body.answer, attempts=body.attempts, give_up=body.give_up, lang=body.lang)
+
+
+class PreviewRequest(BaseModel):
+    text: str = Field(max_length=4000, description="the formula as typed (app.lessons.symbolic.parser)")
+    symbols: list[Annotated[str, Field(max_length=12)]] = Field(
+        max_length=20, description="the canonical names the exercise allows (its field's symbols)"
+    )
+    lang: Lang = "en"
+
+
+@router.post(
+    "/api/lessons/symbolic/preview",
+    response_model=SymbolicPreview,
+    responses=errors(413, 422),
+    summary="A typed formula as the server's parser reads it, in LaTeX (the live preview of formulas)",
+)
+def preview_formula(body: PreviewRequest):
+    try:
+        return {"latex": symbolic_preview(body.text, body.symbols)}
+    except AnswerError as exc:
+        raise HTTPException(422, ui_text(exc.key, body.lang, **exc.params)) from None
 
 
 # --- numbers for the interactive figures ------------------------------------------------------------------

@@ -5,7 +5,8 @@ German and English and :class:`Option` for choice and ordering), and an instance
 shows and checks them.
 
 Kinds: ``numeric`` (one number with a unit), ``vector`` / ``matrix`` (entries with one unit), ``multi``
-(several named quantities), ``choice`` (one or several options) and ``ordering`` (items to put in order).
+(several named quantities), ``choice`` (one or several options), ``ordering`` (items to put in order) and
+``symbolic`` (formulas, checked by :mod:`.symbolic`: the reference is a sympy expression).
 
 >>> Text("Kraft", "force").get("de")
 'Kraft'
@@ -24,7 +25,7 @@ import numpy as np
 from .placeholder_spec import Quantity
 from .units import family_of
 
-KINDS = ("numeric", "vector", "matrix", "multi", "choice", "ordering")
+KINDS = ("numeric", "vector", "matrix", "multi", "choice", "ordering", "symbolic")
 
 
 class ExerciseError(ValueError):
@@ -141,7 +142,9 @@ class Mistake:
 
 @dataclass
 class Field:
-    """One quantity the student enters. ``reference`` in SI; ``shape`` () for a number."""
+    """One quantity the student enters. ``reference`` in SI; ``shape`` () for a number. A symbolic field's
+    ``reference`` is a sympy expression and ``symbols`` the canonical names it allows
+    (:mod:`.symbolic.names`); its mistakes' values are expressions too."""
 
     key: str
     label_tex: str
@@ -153,9 +156,12 @@ class Field:
     step: str | None = None  # the stepper's step id for Newton–Euler quantities
     mistakes: list[Mistake] = field(default_factory=list)
     worked: str = ""  # LaTeX lines of the worked solution for this quantity
+    symbols: tuple[str, ...] = ()  # symbolic fields: the names the answer may use
 
     @property
     def shape(self) -> tuple[int, ...]:
+        if self.symbols:
+            return ()
         return tuple(np.shape(self.reference))
 
 

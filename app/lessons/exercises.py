@@ -8,7 +8,9 @@ answer with :mod:`app.dynamics`; the types (spec, instance, field, mistake) are 
 * ``numeric`` — one number with a unit (other units of the same family are accepted),
 * ``vector`` / ``matrix`` — entries with one unit,
 * ``multi`` — several named quantities (e.g. the Newton–Euler steps ²ω_2, ²ω̇_2, ²v̇_2),
-* ``choice`` — one or several options, ``ordering`` — items to put in order.
+* ``choice`` — one or several options, ``ordering`` — items to put in order,
+* ``symbolic`` — formulas (``{"<field>": {"value": "m2*a2^2/4"}}``), read by :mod:`.symbolic.parser` and
+  compared term by term with a sympy reference (:mod:`.symbolic.check`).
 
 The seed of an instance is derived from the student's seed, the lesson and the exercise
 (:func:`derive_seed`), so the same seed always gives the same numbers. Hints come one per wrong
@@ -32,6 +34,8 @@ from .generators import GENERATORS
 from .markdown import Renderer
 from .placeholder_spec import Quantity
 from .placeholders import render as render_placeholder
+from .symbolic import check as symbolic
+from .symbolic import names as symbolic_names
 from .units import FAMILIES, AnswerError, to_si, unit_tex, unit_text
 
 SEED_RE = re.compile(r"^[A-Za-z0-9_-]{1,40}$")
@@ -85,6 +89,8 @@ def public_view(inst: Instance, lang: str) -> dict:
             }
             for oid in inst.options
         ]
+    elif spec.kind == "symbolic":
+        out["fields"] = [_symbolic_view(f, lang) for f in inst.fields]
     else:
         out["fields"] = [
             {
@@ -98,6 +104,29 @@ def public_view(inst: Instance, lang: str) -> dict:
             for f in inst.fields
         ]
     return out
+
+
+def _symbolic_view(f: Field, lang: str) -> dict:
+    """A formula field: its label, the names it allows (with TeX and spellings) and the grammar's help."""
+    names = symbolic.field_symbols(f)
+    return {
+        "key": f.key,
+        "label": f.label_tex,
+        "shape": [],
+        "unit": "",
+        "units": [{"id": "", "text": "", "tex": ""}],
+        "family": "one",
+        "symbols": [
+            {
+                "name": n,
+                "tex": symbolic_names.tex(n),
+                "plain": symbolic_names.plain(n),
+                "spellings": symbolic_names.aliases(n),
+            }
+            for n in names
+        ],
+        "help": ui.t("ex.sym.help", lang),
+    }
 
 
 # --- checking ----------------------------------------------------------------------------------------
@@ -187,6 +216,8 @@ def check(inst: Instance, answer: Mapping, *, attempts: int, give_up: bool, lang
             correct, message = _check_choice(inst, answer, lang)
         elif spec.kind == "ordering":
             correct, message = _check_order(inst, answer, lang)
+        elif spec.kind == "symbolic":
+            correct, message = _check_symbolic(inst, answer, lang, result)
         else:
             correct, message = _check_fields(inst, answer, lang, result)
     except AnswerError as exc:
@@ -251,6 +282,25 @@ def _check_fields(inst: Instance, answer: Mapping, lang: str, result: dict) -> t
     return False, msg
 
 
+def _check_symbolic(inst: Instance, answer: Mapping, lang: str, result: dict) -> tuple[bool, str]:
+    if not isinstance(answer, Mapping):
+        raise AnswerError("answer.bad")
+    wrong = []
+    for f in inst.fields:
+        raw = answer.get(f.key)
+        if raw is None:
+            raise AnswerError("answer.missing", field=f.key)
+        ok, msg = symbolic.check_field(f, raw, lang)
+        result["fields"][f.key] = {"correct": ok, "message": msg}
+        if not ok:
+            wrong.append(f)
+    if not wrong:
+        return True, ui.t("fb.correct", lang)
+    if len(inst.fields) == 1:
+        return False, (ui.t("fb.wrong", lang) + " " + result["fields"][inst.fields[0].key]["message"]).strip()
+    return False, ui.t("fb.wrong_fields", lang, fields=", ".join(f"\\({f.label_tex}\\)" for f in wrong))
+
+
 def _check_choice(inst: Instance, answer: Mapping, lang: str) -> tuple[bool, str]:
     chosen = answer.get("choice") if isinstance(answer, Mapping) else None
     if not isinstance(chosen, list) or not chosen or not all(isinstance(c, str) for c in chosen):
@@ -306,6 +356,17 @@ def reference_text(inst: Instance, lang: str) -> list[dict]:
                 ).inline(texts[c]),
             }
             for c in inst.correct
+        ]
+    if spec.kind == "symbolic":
+        return [
+            {
+                "key": f.key,
+                "label": f.label_tex,
+                "tex": symbolic.latex(f.reference),
+                "value": symbolic.plain(f.reference),
+                "unit": "",
+            }
+            for f in inst.fields
         ]
     out = []
     for f in inst.fields:

@@ -80,6 +80,21 @@ STRINGS: dict[str, dict[str, str]] = {
     "ex.kind.choice": {"de": "Auswahl", "en": "Choice"},
     "ex.kind.ordering": {"de": "Reihenfolge", "en": "Order"},
     "ex.kind.multi": {"de": "Mehrere Größen", "en": "Several quantities"},
+    "ex.kind.symbolic": {"de": "Formel", "en": "Formula"},
+    "ex.sym.placeholder": {"de": "Formel eingeben, z. B. m2*a2^2/4", "en": "type a formula, e.g. m2*a2^2/4"},
+    "ex.sym.preview": {"de": "So lese ich deine Eingabe:", "en": "How your input reads:"},
+    "ex.sym.help_title": {"de": "Wie schreibe ich Formeln?", "en": "How do I type formulas?"},
+    "ex.sym.help": {
+        "de": "Rechenzeichen + − * / und ^ (oder **), Klammern; ein Leerzeichen oder nichts zwischen zwei "
+        "Faktoren multipliziert (2 a1 m2, 2a1). Funktionen sin, cos, tan, sqrt: cos(θ1+θ2), cos θ2, "
+        "sin^2 θ1. Die Kurzformen der Vorlesung c1, s2, c12 = cos(θ1+θ2), s12 gehen auch, ebenso pi. "
+        "Dezimalpunkt oder -komma. Exponenten sind ganze oder halbe Zahlen bis 10. Erlaubte Namen "
+        "(jeweils mit allen Schreibweisen):",
+        "en": "Operators + − * / and ^ (or **), parentheses; a space or nothing between two factors "
+        "multiplies (2 a1 m2, 2a1). Functions sin, cos, tan, sqrt: cos(θ1+θ2), cos θ2, sin^2 θ1. The "
+        "lecture's shorthands c1, s2, c12 = cos(θ1+θ2), s12 work too, and pi. Decimal point or comma. "
+        "Exponents are whole or half numbers up to 10. Allowed names (each with all its spellings):",
+    },
     "ex.check": {"de": "Prüfen", "en": "Check"},
     "ex.give_up": {"de": "Lösung zeigen", "en": "Show solution"},
     "ex.give_up_confirm": {
@@ -149,6 +164,33 @@ STRINGS: dict[str, dict[str, str]] = {
     "fb.solution_after_one": {
         "de": "Nach einem weiteren Fehlversuch wird die Lösung gezeigt.",
         "en": "The solution is shown after one more wrong attempt.",
+    },
+    "fb.sym.missing": {"de": "In \\({field}\\) fehlt {term}.", "en": "Your \\({field}\\) lacks {term}."},
+    "fb.sym.extra": {
+        "de": "In \\({field}\\) gehört {term} nicht hinein.",
+        "en": "In \\({field}\\), {term} does not belong.",
+    },
+    "fb.sym.sign": {
+        "de": "Bei {term_dat} in \\({field}\\) stimmt das Vorzeichen nicht.",
+        "en": "The sign of {term_dat} in \\({field}\\) is wrong.",
+    },
+    "fb.sym.factor": {
+        "de": "Bei {term_dat} in \\({field}\\) ist ein Faktor {factor} zu viel.",
+        "en": "In \\({field}\\), {term_dat} has a factor {factor} too much.",
+    },
+    "fb.sym.coefficient": {
+        "de": "Der Vorfaktor bei {term_dat} in \\({field}\\) stimmt nicht: prüfe Massen und Längen darin.",
+        "en": "The coefficient of {term_dat} in \\({field}\\) is wrong: check the masses and lengths in it.",
+    },
+    "fb.sym.more": {"de": "Dazu {n} weitere Abweichungen.", "en": "And {n} more differences."},
+    "fb.sym.more_one": {"de": "Dazu eine weitere Abweichung.", "en": "And one more difference."},
+    "fb.sym.sign_all": {
+        "de": "Bis auf das Vorzeichen richtig.",
+        "en": "Right except for the sign.",
+    },
+    "fb.sym.not_equal": {
+        "de": "Dein Ausdruck ist nicht gleich dem gesuchten (an Zufallspunkten geprüft).",
+        "en": "Your expression is not equal to the one asked for (checked at random points).",
     },
     # --- typical mistakes ---
     "mis.no_gravity": {
@@ -234,6 +276,84 @@ STRINGS: dict[str, dict[str, str]] = {
         "en": "That is the count of the other operation (additions instead of multiplications or vice "
         "versa).",
     },
+    "mis.sym.middle": {
+        "de": "Die Punktmassen sitzen in den Segmentmitten: ihr Abstand ist a_i/2, also (a_i/2)² = a_i²/4.",
+        "en": "The point masses sit in the middle of the links: their distance is a_i/2, hence "
+        "(a_i/2)² = a_i²/4.",
+    },
+    "mis.sym.mass_cos": {
+        "de": "Der Term mit cos θ₂ fehlt: der Abstand der Masse 2 von Gelenk 1 hängt von θ₂ ab.",
+        "en": "The cos θ₂ term is missing: the distance of mass 2 from joint 1 depends on θ₂.",
+    },
+    "mis.sym.coriolis_sign": {
+        "de": "Das Vorzeichen des Coriolis-Terms (mit θ̇₁θ̇₂) ist falsch.",
+        "en": "The sign of the Coriolis term (with θ̇₁θ̇₂) is wrong.",
+    },
+    "mis.sym.coriolis_factor": {
+        "de": "Der Coriolis-Term θ̇₁θ̇₂ kommt in n = C(θ, θ̇)θ̇ zweimal vor (Γ₁₁₂ und Γ₁₂₁): sein Faktor ist "
+        "doppelt so groß wie der des Zentrifugalterms θ̇₂².",
+        "en": "The Coriolis term θ̇₁θ̇₂ appears twice in n = C(θ, θ̇)θ̇ (Γ₁₁₂ and Γ₁₂₁): its factor is twice "
+        "that of the centrifugal term θ̇₂².",
+    },
+    "mis.sym.gravity_epot": {
+        "de": "Das sieht nach e_pot aus: g(θ) = ∂e_pot/∂θ, und die Ableitung macht aus der Höhe sin den cos.",
+        "en": "That looks like e_pot: g(θ) = ∂e_pot/∂θ, and differentiating the height's sin gives a cos.",
+    },
+    "mis.sym.gravity_m2": {
+        "de": "Auch die Masse m₂ hängt an Gelenk 1, im Abstand a₁: m₂a₁g·cos θ₁ gehört zu g₁.",
+        "en": "Mass m₂ hangs on joint 1 too, at distance a₁: m₂a₁g·cos θ₁ belongs to g₁.",
+    },
+    "mis.sym.tau_no_gravity": {
+        "de": "Die Gravitation g(θ) fehlt (y₀ zeigt nach oben).",
+        "en": "Gravity g(θ) is missing (y₀ points up).",
+    },
+    "mis.sym.tau_gravity_sign": {
+        "de": "Vorzeichen der Gravitation: g(θ) = +∂e_pot/∂θ steht mit Plus in τ.",
+        "en": "Sign of gravity: g(θ) = +∂e_pot/∂θ enters τ with a plus.",
+    },
+    "mis.sym.tau_no_coriolis": {
+        "de": "Die Zentrifugal- und Coriolis-Terme n(θ, θ̇) fehlen.",
+        "en": "The centrifugal and Coriolis terms n(θ, θ̇) are missing.",
+    },
+    "mis.sym.ddt_chain": {
+        "de": "∂l/∂θ̇ hängt auch von θ₂ ab: d/dt differenziert M(θ₂) mit (Kettenregel, Σ ∂/∂θ_j·θ̇_j) — die "
+        "Terme mit θ̇·θ̇·sin θ₂ fehlen.",
+        "en": "∂l/∂θ̇ depends on θ₂ too: d/dt differentiates M(θ₂) as well (chain rule, Σ ∂/∂θ_j·θ̇_j) — the "
+        "terms with θ̇·θ̇·sin θ₂ are missing.",
+    },
+    "mis.sym.ddt_missing": {
+        "de": "Das ist ∂l/∂θ̇ selbst; gefragt ist seine Zeitableitung d/dt.",
+        "en": "That is ∂l/∂θ̇ itself; the question asks for its time derivative d/dt.",
+    },
+    "mis.sym.centre_origin": {
+        "de": "Das ist die Beschleunigung im Ursprung 1; das Massenzentrum liegt a₁/2 zurück "
+        "(¹u_C1 = −a₁/2·e_x).",
+        "en": "That is the acceleration at origin 1; the centre of mass lies a₁/2 back (¹u_C1 = −a₁/2·e_x).",
+    },
+    "mis.direct_forgot_ng": {
+        "de": "Erst n + g abziehen: θ̈ = M⁻¹(τ − n − g), nicht M⁻¹τ.",
+        "en": "Subtract n + g first: θ̈ = M⁻¹(τ − n − g), not M⁻¹τ.",
+    },
+    "mis.direct_diagonal": {
+        "de": "M ist nicht diagonal: die Gelenke sind über M₁₂ gekoppelt, löse das 2×2-System (oder M⁻¹).",
+        "en": "M is not diagonal: the joints are coupled through M₁₂, solve the 2×2 system (or use M⁻¹).",
+    },
+    "mis.euler_dt": {
+        "de": "Der Euler-Schritt multipliziert θ̈ mit Δt: θ̇(t+Δt) = θ̇ + θ̈·Δt.",
+        "en": "The Euler step multiplies θ̈ by Δt: θ̇(t+Δt) = θ̇ + θ̈·Δt.",
+    },
+    "mis.euler_start": {
+        "de": "Der Schritt beginnt bei der alten Geschwindigkeit: θ̇(t+Δt) = θ̇(t) + θ̈·Δt.",
+        "en": "The step starts from the old velocity: θ̇(t+Δt) = θ̇(t) + θ̈·Δt.",
+    },
+    "mis.prismatic_moment": {
+        "de": "Das ist die z-Komponente des Moments; ein Schubgelenk trägt die Kraft: τ = ⁱf_iᵀ·ⁱe_zi.",
+        "en": "That is the z component of the moment; a prismatic joint carries the force: τ = ⁱf_iᵀ·ⁱe_zi.",
+    },
+    "mis.prismatic_norm": {
+        "de": "Nur die Komponente längs der Schubachse zählt (Skalarprodukt mit ⁱe_zi), nicht der Betrag.",
+        "en": "Only the component along the sliding axis counts (dot product with ⁱe_zi), not the magnitude.",
+    },
     # --- answer errors ---
     "answer.empty": {"de": "Bitte einen Wert eingeben.", "en": "Please enter a value."},
     "answer.not_a_number": {"de": "„{text}“ ist keine Zahl.", "en": "“{text}” is not a number."},
@@ -248,6 +368,50 @@ STRINGS: dict[str, dict[str, str]] = {
         "en": "The answer does not have the expected form.",
     },
     "answer.choice": {"de": "Bitte eine Antwort auswählen.", "en": "Please select an answer."},
+    # --- formulas that cannot be read (the parser of app.lessons.symbolic) ---
+    "sym.char": {
+        "de": "Das Zeichen „{char}“ (Stelle {pos}) gehört nicht zur Formelschreibweise.",
+        "en": "The character “{char}” (position {pos}) is not part of the formula syntax.",
+    },
+    "sym.unexpected": {
+        "de": "„{token}“ an Stelle {pos} passt hier nicht hin.",
+        "en": "“{token}” at position {pos} does not fit there.",
+    },
+    "sym.end": {"de": "Die Formel endet zu früh.", "en": "The formula ends too early."},
+    "sym.missing_paren": {
+        "de": "Es fehlt eine schließende Klammer.",
+        "en": "A closing parenthesis is missing.",
+    },
+    "sym.extra_paren": {
+        "de": "Eine schließende Klammer zu viel (Stelle {pos}).",
+        "en": "One closing parenthesis too many (position {pos}).",
+    },
+    "sym.unknown_name": {
+        "de": "Den Namen „{name}“ kenne ich nicht. Erlaubt: {allowed}, sin, cos, tan, sqrt, pi.",
+        "en": "Unknown name “{name}”. Allowed: {allowed}, sin, cos, tan, sqrt, pi.",
+    },
+    "sym.func_arg": {
+        "de": "Nach {func} fehlt das Argument, z. B. {func}(θ1+θ2).",
+        "en": "{func} needs an argument, e.g. {func}(θ1+θ2).",
+    },
+    "sym.exponent": {
+        "de": "Exponenten müssen ganze oder halbe Zahlen mit Betrag ≤ {n} sein.",
+        "en": "Exponents must be whole or half numbers of size ≤ {n}.",
+    },
+    "sym.number_big": {"de": "Diese Zahl ist zu groß.", "en": "This number is too large."},
+    "sym.division_by_zero": {"de": "Division durch null.", "en": "Division by zero."},
+    "sym.too_long": {
+        "de": "Die Formel ist zu lang (höchstens {n} Zeichen).",
+        "en": "The formula is too long (at most {n} characters).",
+    },
+    "sym.too_deep": {
+        "de": "Die Formel ist zu tief verschachtelt (höchstens {n} Ebenen).",
+        "en": "The formula is nested too deeply (at most {n} levels).",
+    },
+    "sym.too_big": {
+        "de": "Ausmultipliziert hätte die Formel mehr als {n} Terme: fasse sie zuerst zusammen.",
+        "en": "Expanded, the formula would have more than {n} terms: simplify it first.",
+    },
 }
 
 

@@ -7,12 +7,22 @@ its generator by the key of :data:`GENERATORS`, the one table of them; the gener
 per lesson topic.
 
 >>> sorted(GENERATORS)[:4]
-['choice', 'cuboid_entry', 'cuboid_tensor', 'direct_problem']
+['base_acceleration_link1', 'choice', 'coriolis_entry', 'cuboid_entry']
 """
 
 from __future__ import annotations
 
-from . import choice, comparison, dynamic_model, inertia, lagrange, moving_frames, newton_euler
+from . import (
+    by_hand,
+    choice,
+    comparison,
+    dynamic_model,
+    inertia,
+    lagrange,
+    moving_frames,
+    newton_euler,
+    symbolic,
+)
 from .common import Generator
 
 #: generator name (as in lesson.toml) → function(instance, rng, params)
@@ -45,5 +55,17 @@ GENERATORS: dict[str, Generator] = {
         # lesson 9: comparison
         comparison.opcount,
         comparison.opcount_ratio,
+        # by hand (lessons 6, 8, 9): direct problem for two joints, prismatic τ, operations, (8.1)
+        by_hand.direct_two_link,
+        by_hand.prismatic_tau,
+        by_hand.recursion_step_ops,
+        by_hand.term_meaning,
+        # formulas (lessons 7 and 8): symbolic answers for the lecture's two-link arm
+        symbolic.mass_matrix_entry,
+        symbolic.coriolis_entry,
+        symbolic.gravity_entry,
+        symbolic.tau_closed_form,
+        symbolic.lagrange_step,
+        symbolic.base_acceleration_link1,
     )
 }
