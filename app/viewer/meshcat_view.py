@@ -274,6 +274,11 @@ class MeshcatView:
     # -- objects that never change -------------------------------------------------------------
     def _build(self) -> None:
         L, lay = self.size, self.layout
+        # "up" on the screen is against gravity (the lecture's planar arms have y₀ up): turn the root
+        g = np.asarray(self.robot.gravity, dtype=float)
+        if np.linalg.norm(g) > 1e-9:
+            up = -g / np.linalg.norm(g)
+            self.vis.set_transform(_pose(_rot_y_to(np.array([0.0, 0.0, 1.0])) @ _rot_y_to(up).T, np.zeros(3)))
         # the camera in meshcat's y-up "rotated" frame: world (x, y, z) → (x, z, −y)
         self.vis["/Cameras/default/rotated/<object>"].set_property("position", [1.4 * L, 1.0 * L, 1.8 * L])
         for part in self.parts:

@@ -6,6 +6,7 @@ import { t, getLang, apply as applyI18n } from "../i18n.js";
 import { parseNumber } from "../format.js";
 import { KINDS } from "./controls.js";
 import { clamp, ranges } from "./state.js";
+import { buildExportHtml } from "./export_html.js";
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -24,6 +25,7 @@ export function buildPanel(host) {
   buildPartChecks();
   relabelPartChecks();
   renderLegend();
+  buildExportHtml(lab);
 }
 
 /** The texts of the panel that lab.html's data-i18n does not cover, after a language change. */
