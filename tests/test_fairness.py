@@ -169,17 +169,25 @@ def test_a_session_id_alone_opens_nothing(client):
 
 
 def test_one_lab_socket_per_session(client):
+    """Never two sockets computing for one session: a newer socket of the tab (it has the token; a
+    reconnect the server has not noticed the need of) replaces the older one, which is closed."""
     info = client.post("/api/sessions", json={"robot": "pendulum"}).json()
-    with client.websocket_connect(info["ws"]) as ws:
-        with pytest.raises(WebSocketDisconnect) as err:
-            with client.websocket_connect(info["ws"]) as ws2:
-                ws2.receive_text()
-        assert err.value.code == 4409
-        ws.send_text(json.dumps({"type": "state", "seq": 1, "q": [0.1], "qd": [0], "qdd": [0]}))
-        assert receive(ws, "dynamics")["type"] == "dynamics", "the first socket is untouched"
-    with client.websocket_connect(info["ws"]) as ws:  # closed: the tab may reconnect
-        ws.send_text(json.dumps({"type": "state", "seq": 2, "q": [0.1], "qd": [0], "qdd": [0]}))
-        assert receive(ws, "dynamics")["seq"] == 2
+    session = client.app.state.sessions.get(info["session"])
+    with client.websocket_connect(info["ws"]) as old:
+        old.send_text(json.dumps({"type": "state", "seq": 1, "q": [0.1], "qd": [0], "qdd": [0]}))
+        assert receive(old, "dynamics")["seq"] == 1
+        with client.websocket_connect(info["ws"]) as new:
+            with pytest.raises(WebSocketDisconnect) as err:
+                for _ in range(100):
+                    old.receive_text()
+            assert err.value.code == 4409
+            new.send_text(json.dumps({"type": "state", "seq": 2, "q": [0.1], "qd": [0], "qdd": [0]}))
+            assert receive(new, "dynamics")["seq"] == 2
+            for _ in range(100):
+                if session.connections == 1:
+                    break
+                time.sleep(0.01)
+            assert session.connections == 1
 
 
 def test_deleting_a_session_closes_its_socket(client):

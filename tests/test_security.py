@@ -89,11 +89,15 @@ def test_without_the_key_pages_redirect_and_the_api_and_sockets_refuse(student):
         assert r.status_code == 401 and "course key" in r.json()["detail"], url
     r = student.post("/api/sessions", json={"robot": "pendulum"})
     assert r.status_code == 401
-    for path in ("/api/sessions/whatever/ws", "/viser/s/whatever"):
-        with pytest.raises(WebSocketDisconnect) as err:
-            with student.websocket_connect(path) as ws:
-                ws.receive_text()
-        assert err.value.code == 4401, path
+    with pytest.raises(WebSocketDisconnect) as err:
+        with student.websocket_connect("/api/sessions/whatever/ws") as ws:
+            ws.receive_text()
+    assert err.value.code == 4401
+    # a session's viewer needs no cookie (the lab may load it from the other loopback name) but its token
+    with pytest.raises(WebSocketDisconnect) as err:
+        with student.websocket_connect("/viser/s/whatever?token=x") as ws:
+            ws.receive_text()
+    assert err.value.code in (4403, 4404)
     join = student.get("/join")  # the join page and its script are open
     assert join.status_code == 200 and 'id="join-key"' in join.text
     assert student.get("/static/js/join.js").status_code == 200
@@ -182,7 +186,7 @@ def test_a_foreign_host_header_is_refused_on_http_and_both_sockets(local):
     assert r.status_code == 421 and "evil.example" in r.json()["detail"]
     assert local.post("/api/sessions", json={"robot": "pendulum"}, headers=evil).status_code == 421
     assert local.get("/", headers={"host": "evil.example"}).status_code == 421
-    for path in (info["ws"], info["viewer"].replace("/?", "?")):
+    for path in (info["ws"], info["viewer"].rstrip("/")):
         with pytest.raises(WebSocketDisconnect) as err:
             with local.websocket_connect(path, headers=evil) as ws:
                 ws.receive_text()
@@ -231,7 +235,8 @@ def test_every_page_carries_the_security_headers(local):
         assert csp["script-src"] == ["'self'"], f"{url}: no inline scripts on the app's pages"
         assert csp["object-src"] == ["'none'"]
     viewer = local.get(info["viewer"])
-    assert _directives(viewer.headers["content-security-policy"])["frame-ancestors"] == ["'self'"]
+    ancestors = _directives(viewer.headers["content-security-policy"])["frame-ancestors"]
+    assert ancestors[0] == "'self'" and all("localhost" in a or "127.0.0.1" in a for a in ancestors[1:])
     assert viewer.headers["x-content-type-options"] == "nosniff"
     assert local.get("/api/robots/nope").headers["x-content-type-options"] == "nosniff"  # errors too
 

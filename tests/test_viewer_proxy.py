@@ -34,12 +34,12 @@ def client():
 def test_viewer_page_and_socket_through_the_proxy(client):
     info = client.post("/api/sessions", json={"robot": "lecture-2link"}).json()
     sid, token = info["session"], info["token"]
-    assert info["viewer"] == f"/viser/s/{sid}/?token={token}"
+    assert info["viewer"] == f"/viser/s/{sid}/{token}/"
     page = client.get(info["viewer"])
     assert page.status_code == 200 and "<html" in page.text.lower()
     assert client.get("/viser/s/nope/").status_code == 404
     proto = f"viser-v{viser.__version__}"
-    with client.websocket_connect(f"/viser/s/{sid}?token={token}", subprotocols=[proto]) as ws:
+    with client.websocket_connect(f"/viser/s/{sid}/{token}", subprotocols=[proto]) as ws:
         assert ws.accepted_subprotocol == proto
         first = ws.receive_bytes()  # viser talks to us through the proxy (its own framing)
         assert len(first) > 0
@@ -81,7 +81,7 @@ def test_viewer_page_and_socket_through_the_proxy(client):
 def test_foreign_origin_is_refused(client):
     info = client.post("/api/sessions", json={"robot": "lecture-2link"}).json()
     sid, token = info["session"], info["token"]
-    for path in (f"/viser/s/{sid}?token={token}", info["ws"]):
+    for path in (f"/viser/s/{sid}/{token}", info["ws"]):
         with pytest.raises(WebSocketDisconnect) as err:
             with client.websocket_connect(path, headers={"origin": "http://evil.example"}) as ws:
                 ws.receive_bytes()
@@ -102,16 +102,17 @@ def test_viewer_takeover_is_impossible(client):
     sid, token = info["session"], info["token"]
     assert client.get(f"/viser/s/{sid}/").status_code == 403
     assert client.get(f"/viser/s/{sid}/?token=wrong").status_code == 403
+    assert client.get(f"/viser/s/{sid}/wrong/").status_code == 403
     proto = f"viser-v{viser.__version__}"
-    for bad in (f"/viser/s/{sid}", f"/viser/s/{sid}?token=wrong"):
+    for bad in (f"/viser/s/{sid}", f"/viser/s/{sid}?token=wrong", f"/viser/s/{sid}/wrong"):
         with pytest.raises(WebSocketDisconnect) as err:
             with client.websocket_connect(bad, subprotocols=[proto]) as ws:
                 ws.receive_bytes()
         assert err.value.code == 4403
-    with client.websocket_connect(f"/viser/s/{sid}?token={token}", subprotocols=[proto]) as ws:
+    with client.websocket_connect(f"/viser/s/{sid}/{token}", subprotocols=[proto]) as ws:
         assert ws.receive_bytes()
         with pytest.raises(WebSocketDisconnect) as err:
-            with client.websocket_connect(f"/viser/s/{sid}?token={token}", subprotocols=[proto]) as ws2:
+            with client.websocket_connect(f"/viser/s/{sid}/{token}", subprotocols=[proto]) as ws2:
                 ws2.receive_bytes()
         assert err.value.code == 4409
     s = client.app.state.sessions.get(sid)

@@ -44,8 +44,9 @@ LECTURER_HEADER = "x-lecturer-key"
 _ALPHABET = "abcdefghjkmnpqrstuvwxyz23456789"
 #: what only the lecturer may do: (method, path)
 LECTURER_ONLY = {("POST", "/api/robots"): "adding a robot to the shared library needs the lecturer key"}
-#: paths open without the course key: the join page and what it loads
-OPEN_PATHS = ("/join", "/api/join", "/static/", "/favicon.ico")
+#: paths open without the course key: the join page and what it loads, and the session viewers (they
+#: need the session's token, which only a holder of the key got)
+OPEN_PATHS = ("/join", "/api/join", "/static/", "/favicon.ico", "/viser/")
 
 
 def new_key(groups: int = 3) -> str:

@@ -38,7 +38,9 @@ def errors(*codes: int) -> dict[int | str, dict[str, Any]]:
         422: "the request or the state cannot be used (the message says which field and why)",
         429: "too many open sessions (of this server or of this client), or a derivation still running",
     }
-    return {c: {"model": ErrorDetail, "description": text[c]} for c in codes}
+    # errors are JSON also where the route answers text (CSV, LaTeX, HTML exports)
+    json = {"application/json": {"schema": {"$ref": "#/components/schemas/ErrorDetail"}}}
+    return {c: {"model": ErrorDetail, "description": text[c], "content": json} for c in codes}
 
 
 # --- robots -------------------------------------------------------------------------------------------

@@ -101,7 +101,7 @@ async def add_robot(request: Request, registry: Registry):
     "/{robot_id}/download",
     response_class=Response,
     responses={
-        **errors(404),
+        **errors(404, 422),
         200: {
             "content": {
                 "application/zip": {"schema": {"type": "string", "format": "binary"}},

@@ -55,13 +55,13 @@ def create_session(body: SessionCreate, request: Request):
         "session": s.sid,
         "token": s.token,
         "robot": robot_detail(robot),
-        "viewer": f"/viser/s/{s.sid}/?token={s.token}",
+        "viewer": f"/viser/s/{s.sid}/{s.token}/",
         "ws": f"/api/sessions/{s.sid}/ws?token={s.token}",
         "limits": limits.as_dict(),
     }
 
 
-@router.delete("/{sid}", status_code=204, responses=errors(403, 404), summary="Close a lab session")
+@router.delete("/{sid}", status_code=204, responses=errors(403, 404, 422), summary="Close a lab session")
 def delete_session(
     sid: str,
     request: Request,
@@ -107,10 +107,11 @@ async def lab_socket(ws: WebSocket, sid: str):
     if not session.token_ok(ws.query_params.get("token")):
         await ws.close(code=4403, reason="this session belongs to another tab (token missing or wrong)")
         return
-    if session.connections > 0:
-        await ws.close(code=4409, reason="this session already has an open lab socket")
-        return
-    session.connections += 1  # before the accept: a second socket racing this one is refused
+    # one lab socket per session: a newer one of the same tab (it holds the token: e.g. a reconnect
+    # after a Wi-Fi drop the server has not noticed yet) replaces the older, which closes with 4409
+    session.socket_generation += 1
+    generation = session.socket_generation
+    session.connections += 1
     try:
         await ws.accept()
     except BaseException:
@@ -185,6 +186,10 @@ async def lab_socket(ws: WebSocket, sid: str):
             await anyio.sleep(TICK_INTERVAL)
             if app.state.sessions.get(sid) is not session:  # DELETEd: this socket ends with it
                 await ws.close(code=4410, reason="the session ended")
+                tg.cancel_scope.cancel()
+                return
+            if session.socket_generation != generation:  # a newer socket of this tab took over
+                await ws.close(code=4409, reason="replaced by a newer connection of this tab")
                 tg.cancel_scope.cancel()
                 return
             now = time.perf_counter()

@@ -26,10 +26,14 @@ from .access import LECTURER_ONLY, OPEN_PATHS, Access
 
 LOOPBACK_NAMES = frozenset({"localhost", "127.0.0.1", "::1", "testserver"})
 
+#: on this machine the lab loads its 3D viewer from the other loopback name (127.0.0.1 <-> localhost,
+#: static/js/lab.js: its own renderer process), so the two loopback names may frame each other
+LOOPBACK_SOURCES = "http://localhost:* http://127.0.0.1:* https://localhost:* https://127.0.0.1:*"
 #: the app's own pages: scripts only from files of this origin
 APP_CSP = (
     "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; "
-    "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; frame-src 'self'; "
+    "img-src 'self' data: blob:; font-src 'self' data:; connect-src 'self'; "
+    f"frame-src 'self' {LOOPBACK_SOURCES}; "
     "worker-src 'self' blob:; object-src 'none'; base-uri 'self'; form-action 'self'; frame-ancestors 'self'"
 )
 #: viser's client is one HTML file with its bundle inline (decoded and run by an inline loader)
@@ -37,7 +41,7 @@ VIEWER_CSP = (
     "default-src 'self'; script-src 'self' 'unsafe-inline' 'unsafe-eval' blob: data:; "
     "style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; font-src 'self' data:; "
     "connect-src 'self' data: blob:; worker-src 'self' blob: data:; object-src 'none'; base-uri 'self'; "
-    "frame-ancestors 'self'"
+    f"frame-ancestors 'self' {LOOPBACK_SOURCES}"
 )
 #: FastAPI's /docs and /redoc load Swagger UI / ReDoc from jsDelivr with an inline start script
 DOCS_CSP = (
@@ -131,6 +135,8 @@ def _with_security_headers(headers: list, path: str) -> list:
         (b"x-frame-options", b"SAMEORIGIN"),
         (b"referrer-policy", b"same-origin"),
     ):
+        if k == b"x-frame-options" and path.startswith("/viser/"):
+            continue  # framed by the other loopback name: frame-ancestors says who may
         if k not in have:
             headers.append((k, v))
     return headers

@@ -38,6 +38,7 @@ class Session:
         self.token = secrets.token_urlsafe(18)
         self.owner = owner  # the client address that created it (sessions per address are bounded)
         self.viewers = 0  # open viewer sockets through the proxy (at most one)
+        self.socket_generation = 0  # the newest lab socket's number: older ones close themselves
         self.work = Workspace(robot)  # the session's pinocchio model + data (not a websocket)
         self.lock = threading.RLock()
         self.client: Any = None  # the viser client showing this session

@@ -185,14 +185,17 @@ def origin_allowed(headers, allowed: list[str]) -> bool:
 def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
     router = APIRouter(tags=["viewer"], include_in_schema=False)
 
+    # the session's token is a path segment: viser's client opens its websocket at its page's path
+    # (without the query), so /viser/s/{sid}/{token}/ → WS /viser/s/{sid}/{token}; ?token= also works
     @router.get("/viser/s/{sid}/", response_class=HTMLResponse)
-    def viewer_page(sid: str, request: Request):
+    @router.get("/viser/s/{sid}/{token}/", response_class=HTMLResponse)
+    def viewer_page(sid: str, request: Request, token: str | None = None):
         if host.server is None:
             return JSONResponse({"detail": "the 3D viewer is switched off on this server"}, 503)
         session = host.sessions.get(sid)
         if session is None:
             return JSONResponse({"detail": f"unknown session '{sid}'"}, 404)
-        if not session.token_ok(request.query_params.get("token")):
+        if not session.token_ok(token or request.query_params.get("token")):
             return JSONResponse(
                 {"detail": "this session's viewer needs its token (the session's viewer URL)"}, 403
             )
@@ -241,7 +244,8 @@ def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
         return view_info(s)
 
     @router.websocket("/viser/s/{sid}")
-    async def viewer_socket(ws: WebSocket, sid: str):
+    @router.websocket("/viser/s/{sid}/{token}")
+    async def viewer_socket(ws: WebSocket, sid: str, token: str | None = None):
         session = host.sessions.get(sid) if host.server is not None else None
         if session is None:
             await ws.close(code=4404, reason="unknown session")
@@ -249,8 +253,7 @@ def make_router(host: ViewerHost, allowed_origins: list[str]) -> APIRouter:
         if not origin_allowed(ws.headers, allowed_origins):
             await ws.close(code=4403, reason="origin not allowed")
             return
-        # the viewer's page passes its URL's query (?token=…) on to this socket
-        if not session.token_ok(ws.query_params.get("token")):
+        if not session.token_ok(token or ws.query_params.get("token")):
             await ws.close(code=4403, reason="this session's viewer needs its token")
             return
         if session.viewers > 0:  # no takeover: the owner's viewer keeps its updates

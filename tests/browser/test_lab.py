@@ -253,7 +253,7 @@ def test_reconnects_when_the_socket_drops(page, api):
         ws.connect_to_server()
         sockets.append(ws)
 
-    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws$"), through)
+    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws(\?.*)?$"), through)
     open_lab(page, "/lab/lecture-2link")
     first = settled(page)
     assert len(sockets) == 1
@@ -265,7 +265,8 @@ def test_reconnects_when_the_socket_drops(page, api):
     assert len(sockets) == 2 and hook["session"] == first["session"]
     assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
     # the session is gone (server restarted): the page opens a new one and keeps its state
-    assert api("DELETE", f"/api/sessions/{hook['session']}")[0] in (200, 204)
+    token = re.search(r"[?&]token=([^&]+)", sockets[1].url).group(1)  # the session's, from its ws URL
+    assert api("DELETE", f"/api/sessions/{hook['session']}?token={token}")[0] in (200, 204)
     sockets[1].close(code=1001)
     page.wait_for_function("s => window.__robodyn.session !== s", arg=hook["session"], timeout=15_000)
     page.wait_for_function("() => document.querySelector('#conn').dataset.state === 'open'")
@@ -273,7 +274,7 @@ def test_reconnects_when_the_socket_drops(page, api):
     hook = settled(page)
     assert hook["lastSent"]["q"][0] == 0.25, "the state survives the new session"
     assert_numbers_match(numbers(page), api_dynamics(api, "lecture-2link", hook["lastSent"]))
-    assert page.locator("#viewer").get_attribute("src").endswith(f"/viser/s/{hook['session']}/")
+    assert f"/viser/s/{hook['session']}/" in page.locator("#viewer").get_attribute("src")
     assert page.locator("#error-line").is_hidden()
 
 
@@ -301,7 +302,7 @@ def test_older_answers_never_overwrite_newer_ones(page, api):
         server.on_message(to_page)
         hold["ws"] = ws
 
-    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws$"), through)
+    page.route_web_socket(re.compile(r".*/api/sessions/[^/]+/ws(\?.*)?$"), through)
     open_lab(page, "/lab/lecture-2link")
     settled(page)
     hold["on"] = True

@@ -28,7 +28,7 @@ def test_viewer_follows_the_page(viewer_context, api, shot):
     open_lab(page, "/lab/lecture-2link?q=0.4,0.9&parts=total,gravity")
     hook = settled(page)
     sid = hook["session"]
-    assert page.locator("#viewer").get_attribute("src").endswith(f"/viser/s/{sid}/")
+    assert f"/viser/s/{sid}/" in page.locator("#viewer").get_attribute("src")
     scene = wait_scene(api, sid, lambda s: s.get("connected"))
     # the overlay shows the numbers the page shows, for the parts ticked in the page
     shown = numbers(page)
