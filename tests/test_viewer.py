@@ -376,7 +376,7 @@ def test_every_preset_frames_the_robot_as_drawn(server, robot_id, pane):
     scene = RobotScene(server.scene, robot, root=f"/test/cam/{robot_id}")
     try:
         pts = scene.extent_points()
-        aspect, fov = pane[0] / pane[1], math.radians(50.0)
+        aspect, fov = pane[0] / pane[1], cam.DEFAULT_FOV
         for preset in cam.PRESETS:
             view = cam.view_for(robot, preset, pts, fov, aspect)
             x, y = _project(pts, view, fov, aspect)

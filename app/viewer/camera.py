@@ -36,8 +36,9 @@ PRESETS = ("iso", "front", "side", "top")
 DEFAULT_PRESET = "iso"
 #: the share of the pane (height or width, whichever binds) the robot's extent fills
 FILL = 0.8
-#: viser's default vertical field of view (rad), used until the client has reported its own
-DEFAULT_FOV = math.radians(50.0)
+#: the vertical field of view the viewer is set to (rad): narrower than viser's 75°, so that a framed
+#: robot is not distorted by a camera close up (near links looming large)
+DEFAULT_FOV = math.radians(40.0)
 
 
 _AXES: dict[int, tuple] = {}  # id(robot) → (robot, axes): robots are unhashable dataclasses
@@ -210,12 +211,11 @@ def apply_view(
     view = parse_view(spec)
     ok = wait_for_camera(client, timeout)
     if isinstance(view, str):
-        fov, aspect = DEFAULT_FOV, 16 / 9
-        if ok:
-            fov, aspect = float(client.camera.fov), float(client.camera.aspect)
-        view = view_for(robot, view, points, fov, aspect)
+        aspect = float(client.camera.aspect) if ok else 16 / 9
+        view = view_for(robot, view, points, DEFAULT_FOV, aspect)
     # (scene.set_up_direction would rotate the client's world and with it the camera coordinates)
     with client.atomic():
+        client.camera.fov = DEFAULT_FOV
         client.camera.up_direction = tuple(view["up"])
         client.camera.position = tuple(view["position"])
         client.camera.look_at = tuple(view["look_at"])

@@ -279,28 +279,32 @@ def scale_rows(arcs: TorqueArcs) -> dict:
     }
 
 
+def nice_ceil_array(x: np.ndarray) -> np.ndarray:
+    """:func:`nice_ceil` element-wise (0 where x ≤ 0)."""
+    x = np.asarray(x, dtype=float)
+    pos = x > 0.0
+    safe = np.where(pos, x, 1.0)
+    p = 10.0 ** np.floor(np.log10(safe))
+    m = safe / p * (1.0 - 1e-12)
+    nice = np.where(m <= 1.0, 1.0, np.where(m <= 2.0, 2.0, np.where(m <= 5.0, 5.0, 10.0))) * p
+    return np.where(pos, nice, 0.0)
+
+
 def part_scales(layout: OverlayLayout, v: np.ndarray, mode: str = "part") -> Scales:
     """The scales for the values ``v`` (P, n): see the module docstring. In "part" mode a part whose
     values are all zero (or that has no joint of a kind) keeps the common scale."""
     if mode not in SCALE_MODES:
         raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(SCALE_MODES)}")
     P = len(PART_ORDER)
-    common_t = nice_ceil(0.5 * layout.torque_ref)  # τ_ref ≈ half a turn
-    common_f = nice_ceil(layout.force_ref)  # f_ref ≈ ℓ_ref
-    torque = np.full(P, common_t)
-    force = np.full(P, common_f)
+    torque = np.full(P, nice_ceil(0.5 * layout.torque_ref))  # common: τ_ref ≈ half a turn
+    force = np.full(P, nice_ceil(layout.force_ref))  # f_ref ≈ ℓ_ref
     if mode == "part":
         a = np.abs(v)
-        rev, pri = ~layout.prismatic, layout.prismatic
-        for k in range(P):
-            if rev.any():
-                top = float(a[k, rev].max())
-                if top > 1e-9:
-                    torque[k] = nice_ceil(top * QUARTER / AUTO_ANGLE)
-            if pri.any():
-                top = float(a[k, pri].max())
-                if top > 1e-9:
-                    force[k] = nice_ceil(top / PRISMATIC_AUTO)
+        pri = layout.prismatic
+        top_t = np.where(pri, 0.0, a).max(axis=1)
+        top_f = np.where(pri, a, 0.0).max(axis=1)
+        torque = np.where(top_t > 1e-9, nice_ceil_array(top_t * (QUARTER / AUTO_ANGLE)), torque)
+        force = np.where(top_f > 1e-9, nice_ceil_array(top_f / PRISMATIC_AUTO), force)
     return Scales(mode, torque, force)
 
 
@@ -358,22 +362,35 @@ def torque_arcs(
     return TorqueArcs(v, have, visible, angle, length, saturated, sign, end, tangent, head, scales)
 
 
+_DASH_SAMPLES = 240  # the patterns as lookup tables over one period each
+
+
+def _dash_tables() -> tuple[np.ndarray, np.ndarray]:
+    """(P,) periods (dash units) and (P, _DASH_SAMPLES) on/off tables of the parts' patterns."""
+    periods = np.ones(len(PART_ORDER))
+    tables = np.ones((len(PART_ORDER), _DASH_SAMPLES), dtype=bool)
+    for k, part in enumerate(PART_ORDER):
+        pattern = DASHES.get(part, ())
+        if pattern:
+            edges = np.cumsum(pattern)
+            periods[k] = edges[-1]
+            phase = (np.arange(_DASH_SAMPLES) + 0.5) / _DASH_SAMPLES * edges[-1]
+            tables[k] = np.searchsorted(edges, phase, side="right") % 2 == 0  # even slots: dashes
+    return periods, tables
+
+
+_DASH_PERIOD, _DASH_TABLE = _dash_tables()
+
+
 def dash_on(layout: OverlayLayout, rows: np.ndarray, drawn: np.ndarray) -> np.ndarray:
     """(V, n, ARC_SEGMENTS) bool: which segments of the arcs (shafts) of the parts ``rows`` are drawn,
     by each part's dash pattern (:data:`app.notation.DASHES`) over the arc length at the segment's
     middle; ``drawn`` (V, n): the arcs' lengths (m)."""
-    unit = DASH_UNIT * layout.size
-    s = drawn[..., None] * ((np.arange(ARC_SEGMENTS) + 0.5) / ARC_SEGMENTS)  # (V, n, K), m
-    on = np.ones(s.shape, dtype=bool)
-    for k, row in enumerate(rows):
-        pattern = DASHES.get(PART_ORDER[row], ())
-        if not pattern:
-            continue
-        edges = np.cumsum(pattern) * unit
-        phase = np.mod(s[k], edges[-1])
-        slot = np.searchsorted(edges, phase, side="right")
-        on[k] = slot % 2 == 0  # even slots are dashes, odd ones gaps
-    return on
+    s = drawn[..., None] * ((np.arange(ARC_SEGMENTS) + 0.5) / (ARC_SEGMENTS * DASH_UNIT * layout.size))
+    period = _DASH_PERIOD[rows][:, None, None]
+    idx = (np.mod(s, period) * (_DASH_SAMPLES / period)).astype(np.intp)
+    np.minimum(idx, _DASH_SAMPLES - 1, out=idx)
+    return _DASH_TABLE[rows[:, None, None], idx]
 
 
 _S = np.linspace(0.0, 1.0, ARC_SEGMENTS + 1)
@@ -402,8 +419,7 @@ def arc_segments(layout: OverlayLayout, axes: JointAxes, arcs: TorqueArcs, rows:
         _ticks(layout, segs, rows, sat, axes, arcs)
     drawn = np.where(layout.prismatic, np.abs(arcs.length[rows]), np.abs(arcs.angle[rows]) * r[:, :, 0, 0])
     gaps = ~dash_on(layout, rows, drawn)  # (V, n, K): the gaps of the dash patterns
-    if gaps.any():
-        segs[:, :, :K][gaps] = np.broadcast_to(centre[None, :, None], (V, n, K, 3))[gaps][:, None, :]
+    np.copyto(segs[:, :, :K], centre[None, :, None, None, :], where=gaps[..., None, None])
     tiny = drawn < 0.25 * layout.head_length
     if tiny.any():
         segs[tiny] = np.broadcast_to(centre[None], (V, n, 3))[tiny][:, None, None, :]

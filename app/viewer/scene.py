@@ -497,12 +497,19 @@ class RobotScene:
         self.update(self._q, values, {**self._overlays, "label_scale": self.label_scale})
 
     def extent_points(self) -> np.ndarray:
-        """World points (m) that bound the robot as drawn now: the corners of its visual pieces' boxes
-        and the lecture frames' origins (for framing the camera, :mod:`app.viewer.camera`)."""
+        """World points (m) that bound the robot as drawn now: the corners of its visual pieces' boxes,
+        the lecture frames' origins and the torque arcs shown (for framing the camera,
+        :mod:`app.viewer.camera`)."""
         with self._lock:
             poses = self._link_poses()
             pts = [box @ poses[j][:3, :3].T + poses[j][:3, 3] for j, box in self._corners]
             pts.append(np.array([(poses[i] @ T)[:3, 3] for i, T in enumerate(self._frame_local)]))
+            if self._arcs is not None:  # and the torque arcs drawn now, with their arrowheads
+                axes, arcs = self._arcs
+                rows = np.flatnonzero(arcs.visible)
+                if rows.size:
+                    pts.append(ov.arc_segments(self.layout, axes, arcs, rows).reshape(-1, 3))
+                    pts.append(arcs.end[rows].reshape(-1, 3))
             return np.concatenate(pts)
 
     # ------------------------------------------------------------------ Newton–Euler stepper API

@@ -129,6 +129,26 @@ export function initView3d(host) {
     return svg;
   }
 
+  /** The common scale as a bar: a quarter arc and what it stands for. */
+  function scaleBar(value, lang) {
+    const row = document.createElement("div");
+    row.className = "view3d-row view3d-scalebar";
+    const svg = document.createElementNS(SVG, "svg");
+    svg.setAttribute("viewBox", "0 0 36 20");
+    svg.setAttribute("class", "view3d-dash");
+    svg.setAttribute("aria-hidden", "true");
+    const arc = document.createElementNS(SVG, "path");
+    Object.entries({ d: "M 4 18 A 16 16 0 0 1 20 2", fill: "none", stroke: "#3b4756", "stroke-width": 3 }).forEach(([k, v]) => arc.setAttribute(k, v));
+    svg.append(arc);
+    const name = document.createElement("span");
+    name.textContent = t("view3d.scale_common");
+    const sc = document.createElement("span");
+    sc.className = "view3d-scale";
+    sc.textContent = t("view3d.per_quarter", { value: `${localize(String(value), lang)} N·m` });
+    row.append(svg, name, sc);
+    return row;
+  }
+
   function relabel() {
     for (const b of bar.querySelectorAll("[data-view3d]")) {
       b.textContent = t(b.dataset.view3d === "scale" ? (scaleMode === "part" ? "view3d.scale_part" : "view3d.scale_common") : b.i18nKey);
@@ -148,10 +168,12 @@ export function initView3d(host) {
       const sc = document.createElement("span");
       sc.className = "view3d-scale";
       const s = scales?.parts?.[part]?.torque;
-      if (s && (scaleMode === "part" || !rows.length)) sc.textContent = t("view3d.per_quarter", { value: `${localize(String(s), lang)} N·m` });
+      if (s && scaleMode === "part") sc.textContent = t("view3d.per_quarter", { value: `${localize(String(s), lang)} N·m` });
       row.append(dashSvg(part), name, sc);
       rows.push(row);
     }
+    const common = scales?.parts?.total?.torque;
+    if (rows.length && scaleMode === "common" && common) rows.push(scaleBar(common, lang));
     legend.replaceChildren(...rows);
     legend.hidden = rows.length === 0;
     legend.dataset.scale = scaleMode;
@@ -177,10 +199,16 @@ export function initView3d(host) {
     if (text) lastCam = text;
   });
   let timer = null;
-  window.addEventListener("robodyn:render", () => {
+  let tries = 0;
+  async function refreshSoon(delay = 250) {
     clearTimeout(timer);
-    timer = setTimeout(refresh, 250);
-  });
+    timer = setTimeout(async () => {
+      const info = await refresh();
+      // the viewer may not be connected yet: ask again until it draws (at most ~20 s)
+      if (!info?.scales && tries++ < 20) refreshSoon(1000);
+    }, delay);
+  }
+  window.addEventListener("robodyn:render", () => refreshSoon());
   window.addEventListener("robodyn:lang", relabel);
   relabel();
   /** The view of the URL keys cam and scale, after the lab loaded another state (Back, a sequence). */
