@@ -130,14 +130,15 @@ class RobotRegistry:
             robot = robot_from_dh(dict(definition["dh"]), robot_id=rid)
         else:
             dirs = [str(example_robot_data_share())]
-            xml, warnings = definition["urdf"], []
+            xml, warnings, proxies = definition["urdf"], [], {}
             if definition["files"]:
                 tree = self.store.tree(rid, definition["files"])
-                xml, warnings = package.prepared_urdf(definition, str(tree))
+                xml, warnings, proxies = package.prepared_urdf(definition, str(tree))
                 dirs.insert(0, str(tree))
             robot = robot_from_urdf(
                 rid, xml=xml, package_dirs=dirs, tip=definition["tip"], lock_joints=definition["locked"]
             )
+            package.restore_mesh_paths(robot.visual_model, proxies)
             robot.meta["warnings"] = warnings + list(robot.meta.get("warnings", []))
             robot.meta["tips"] = package.tip_candidates(definition["urdf"])
         robot.meta["user"] = True

@@ -27,9 +27,10 @@ import io
 import json
 import posixpath
 import stat
+import struct
 import zipfile
 from dataclasses import dataclass, field
-from pathlib import PurePosixPath
+from pathlib import Path, PurePosixPath
 
 from .chain import ModelError
 from .urdf_tree import parse_urdf
@@ -326,13 +327,23 @@ def urdf_definition(pkg: Package) -> dict:
     }
 
 
-def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str]]:
-    """The URDF text of a stored definition with each mesh reference that resolves in the upload
-    replaced by its absolute path under ``tree`` (the package's files on disk), and the warnings.
+#: the one triangle pinocchio reads in place of an upload's mesh (binary STL: header, count, facet)
+_PROXY_STL = b"robodyn proxy".ljust(80) + struct.pack(
+    "<I12fH", 1, *[0.0] * 3, *[0, 0, 0, 1e-6, 0, 0, 0, 1e-6, 0], 0
+)
+PROXY_DIR = ".robodyn-proxy"
 
-    A visual whose mesh is not in the upload or cannot be read is removed ("drawn without it"); above
-    :data:`MAX_TRIANGLES` (every reference counted) the largest meshes are removed until the robot is
-    within the budget. The dynamics never depend on a mesh."""
+
+def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str], dict[str, str]]:
+    """The URDF text of a stored definition for pinocchio, the warnings, and proxy path → mesh path.
+
+    Each visual mesh that resolves in the upload is read here (with trimesh: its triangles counted, an
+    unreadable one found) and then named in the URDF by a *proxy* under ``tree`` (one triangle): the
+    app draws the meshes itself (:mod:`app.viewer.geometry`), so pinocchio never loads them — its mesh
+    loader holds the GIL for seconds on a large mesh. :func:`restore_mesh_paths` puts the real paths
+    back into pinocchio's geometry objects. A visual whose mesh is not in the upload or cannot be read is
+    removed ("drawn without it"); above :data:`MAX_TRIANGLES` (every reference counted) the largest
+    meshes are removed until the robot is within the budget. The dynamics never depend on a mesh."""
     import xml.etree.ElementTree as StdET
 
     root = parse_urdf(definition["urdf"])
@@ -372,8 +383,21 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str]]:
         total -= uses * faces[path]
         faces[path] = -2
         dropped_big.append(str(PurePosixPath(path).relative_to(tree)))
+    proxies: dict[str, str] = {}
     for link, el, path in visuals:
-        if faces[path] < 0 and el in list(link):
+        if faces[path] < 0:
+            if el in list(link):
+                link.remove(el)
+            continue
+        proxy = Path(tree) / PROXY_DIR / (str(PurePosixPath(path).relative_to(tree)) + ".stl")
+        if not proxy.is_file():
+            proxy.parent.mkdir(parents=True, exist_ok=True)
+            proxy.write_bytes(_PROXY_STL)
+        proxies[str(proxy)] = path
+        for mesh in el.iter("mesh"):
+            mesh.set("filename", str(proxy))
+    for link in root.iter("link"):  # collision geometry is not used by the app
+        for el in link.findall("collision"):
             link.remove(el)
     if missing:
         warnings.append(
@@ -388,7 +412,17 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str]]:
             f"the meshes have more than {MAX_TRIANGLES:,} triangles together; the largest are drawn "
             f"without: {_list(dropped_big)}"
         )
-    return StdET.tostring(root, encoding="unicode"), warnings
+    return StdET.tostring(root, encoding="unicode"), warnings, proxies
+
+
+def restore_mesh_paths(visual_model, proxies: dict[str, str]) -> None:
+    """Point pinocchio's geometry objects built from proxies at the real mesh files again."""
+    if visual_model is None:
+        return
+    for geom in visual_model.geometryObjects:
+        real = proxies.get(str(Path(geom.meshPath).resolve())) or proxies.get(str(geom.meshPath))
+        if real is not None:
+            geom.meshPath = real
 
 
 def triangle_count(path: str) -> int:
