@@ -26,7 +26,11 @@
 export const STATE_KEYS = ["q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "frames", "vectors", "units"];
 export const PAGE_KEYS = ["lang", "mode", "embed", "viewer", "robot", "sequence", "cam", "scale"];
 /** Keys that belong to one lab mode. */
-export const MODE_KEYS = { ne: ["step"] };
+export const MODE_KEYS = {
+  ne: ["step"],
+  // the simulation's settings (js/modes/sim/url.js)
+  sim: ["src", "kp", "kd", "target", "tq", "tau", "dt", "speed", "method", "limits"],
+};
 
 /** Delay of the URL after slider input: replaceState at slider rate would be throttled by the browser. */
 export const WRITE_DELAY_MS = 150;

@@ -396,3 +396,28 @@ def test_back_returns_to_the_previous_state(page):
     assert page.evaluate("() => window.robodynLab.state.q") == first
     assert page.locator('input[data-kind="q"][data-joint="0"]').input_value() != ""
     assert page.js_errors == []
+
+
+def test_sequence_keeps_simulation_settings(page):
+    """The simulation's settings (source, gains, target, speed, dt) are URL keys: an entry restores them."""
+    open_lab(page, "/lab/planar-3r?lang=en&mode=sim")
+    page.wait_for_function("() => document.querySelector('[data-mode-panel=sim]').dataset.simStatus === 'ready'")
+    page.locator('[data-sim-setting="source"]').select_option("pd")
+    page.locator('[data-sim-setting="speed"]').select_option("0.5")
+    page.locator('[data-sim-setting="dt"]').select_option("0.002")
+    page.wait_for_function("() => new URLSearchParams(location.search).get('dt') === '0.002'")
+    search = page.evaluate("() => Object.fromEntries(new URLSearchParams(location.search))")
+    assert search["src"] == "pd" and search["speed"] == "0.5" and search["kp"] == "50" and search["target"]
+    page.locator('#sequence [data-seq="save"]').click()
+    page.evaluate("() => window.robodynLab.setMode('live')")
+    page.wait_for_function("() => !new URLSearchParams(location.search).has('src')")
+    page.keyboard.press("PageUp")  # the sequence's first (and only) state
+    page.wait_for_function("() => window.robodynLab.mode === 'sim'")
+    page.wait_for_function("() => document.querySelector('[data-sim-setting=source]')?.value === 'pd'")
+    assert page.locator('[data-sim-setting="speed"]').input_value() == "0.5"
+    assert page.locator('[data-sim-setting="dt"]').input_value() == "0.002"
+    again = page.evaluate("() => Object.fromEntries(new URLSearchParams(location.search))")
+    assert {k: again.get(k) for k in ("src", "kp", "kd", "target", "dt", "speed", "method")} == {
+        k: search.get(k) for k in ("src", "kp", "kd", "target", "dt", "speed", "method")
+    }
+    assert page.js_errors == []

@@ -204,8 +204,9 @@ export class SequencePanel {
     return this.go(this.index + 1);
   }
 
+  /** The previous entry (at the first: that one again, e.g. after the lab was changed by hand). */
   prev() {
-    return this.go(this.index < 0 ? 0 : this.index - 1);
+    return this.go(Math.max(0, this.index - 1));
   }
 
   // ---- files and links -----------------------------------------------------------------------------

@@ -24,6 +24,7 @@ import { SimRun, sourceMessage } from "./sim/run.js";
 import { buildTransport, buildSource, buildConstant, fillTargets, syncSource, syncSeg } from "./sim/controls.js";
 import { SimPlots } from "./sim/plots.js";
 import { EnergyBalance } from "./sim/energy.js";
+import { readSimUrl, writeSimUrl, showSimUrl } from "./sim/url.js";
 
 const stringsReady = registerStrings(STRINGS);
 
@@ -79,11 +80,13 @@ class SimMode {
     this.plots = new SimPlots(this.robot, notation, () => api.state.units);
     this.energy = new EnergyBalance();
     this.pickDefaultTarget();
+    readSimUrl(api, this.settings, this.robot); // a link's or a lecture sequence's settings
   }
 
   // ---- lifecycle ------------------------------------------------------------------------------
   start() {
     this.build();
+    showSimUrl(this);
     this.run = new SimRun(this.api, this.panel, { onSample: (m, o) => this.sample(m, o), onError: (d) => this.onError(d), onLost: () => this.newRun(this.q0, this.qd0) });
     this.unsub.push(this.api.onStateChange((s) => this.onPageState(s)));
     this.onLang = () => this.relabel();
@@ -262,6 +265,7 @@ class SimMode {
    * holds the last valid gains and torques; only Play waits until every field is valid.
    */
   update(fields) {
+    writeSimUrl(this.api, this.settings);
     if (!this.run.configured) {
       this.newRun(this.q0, this.qd0);
       return;
