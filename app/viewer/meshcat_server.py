@@ -46,13 +46,31 @@ class LoopbackBridge(zmqserver.ZMQWebSocketBridge):
         )
 
 
+def _exit_with(parent: int) -> None:
+    """End this server once ``parent`` (the Python that started it: a script, a Jupyter kernel) is gone,
+    also when it was killed and had no chance to stop its children."""
+    import os
+    import threading
+    import time
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def main(argv: list[str] | None = None) -> int:
     import argparse
 
     parser = argparse.ArgumentParser(description="meshcat's server, on 127.0.0.1 only")
     parser.add_argument("--zmq-url", default=None, help="tcp://127.0.0.1:PORT (default: a free port ≥ 6000)")
     parser.add_argument("--port", type=int, default=None, help="web port (default: a free port ≥ 7000)")
+    parser.add_argument("--parent", type=int, default=None, help="exit when this process has ended")
     args = parser.parse_args(argv)
+    if args.parent:
+        _exit_with(args.parent)
     if args.zmq_url and not args.zmq_url.startswith(f"tcp://{HOST}:"):
         print(f"the ZMQ socket must be on {HOST}", file=sys.stderr)
         return 2

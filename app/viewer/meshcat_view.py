@@ -73,7 +73,7 @@ def start_server(*, shared: bool = True, timeout: float = 30.0) -> Server:
             return _SERVER
         env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
         proc = subprocess.Popen(
-            [sys.executable, "-u", "-m", "app.viewer.meshcat_server"],
+            [sys.executable, "-u", "-m", "app.viewer.meshcat_server", "--parent", str(os.getpid())],
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
             env=env,
