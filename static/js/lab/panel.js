@@ -220,8 +220,14 @@ function buildPartChecks() {
 /** The part switches' names in the current language (notation.json parts[].name). */
 function relabelPartChecks() {
   for (const el of document.querySelectorAll("#part-checks [data-part-name]")) {
-    el.textContent = lab.notation.parts[el.dataset.partName].name[getLang()];
+    setBreakableText(el, lab.notation.parts[el.dataset.partName].name[getLang()]);
   }
+}
+
+/** Text that may wrap after a "/" (a <wbr>), never inside a word: "Coriolis/|centrifugal". */
+function setBreakableText(el, text) {
+  const pieces = text.split("/");
+  el.replaceChildren(...pieces.flatMap((p, i) => (i ? ["/", document.createElement("wbr"), p] : [p])));
 }
 
 export function renderLegend() {

@@ -21,7 +21,7 @@ import { api as http, ApiError } from "../api.js";
 import { tex } from "../math.js";
 import { loadNotation } from "../notation.js";
 import { el, tr, ensureModesCss, copyText } from "./shared/dom.js";
-import { sig, sci, int, listSep } from "../format.js";
+import { fmt, sig, sci, int, listSep } from "../format.js";
 
 const stringsReady = registerStrings({
   en: {
@@ -139,6 +139,21 @@ let mode = null;
  * rows (sympy's matrix cells are in text style, so ½ and c₂/2 came out tiny, and full-size rows
  * touched each other). The copied LaTeX is sympy's own.
  */
+/**
+ * An expression too wide for its card, as lines that fit: a column vector or a matrix one entry per
+ * line ((lhs)_i = …, M_ij = …), anything else as one line; each line is set inline, so KaTeX may break
+ * it after a top-level + or =.
+ */
+function splitLines(lhs, rhs) {
+  const m = rhs.match(/^\\left\[\\begin\{matrix\}([\s\S]*)\\end\{matrix\}\\right\]$/);
+  if (!m) return [`${lhs} = ${rhs}`];
+  const head = lhs.split(" = ")[0];
+  const rows = m[1].split("\\\\").map((r) => r.split("&"));
+  const square = rows.length > 1 && rows.every((r) => r.length === rows.length);
+  const sym = square ? head.replace(/\(.*$/, "") : `\\left(${head}\\right)`; // M(θ) → M_ij; (n(θ, θ̇))_i
+  return rows.flatMap((r, i) => r.map((entry, j) => `${sym}_{${square ? `${i + 1}${j + 1}` : i + 1}} = ${entry.trim()}`));
+}
+
 function forDisplay(src) {
   if (!src.includes("\\begin{matrix}")) return src;
   let out = src.replace(/\\frac\{/g, "\\dfrac{").replace(/\\\\(?!\[)/g, "\\\\[0.8em]");
@@ -251,7 +266,7 @@ class LagrangeMode {
   }
 
   renderStatus() {
-    if (this.data) this.statusEl.textContent = t("lg.derived", { s: this.data.derivation_seconds.toFixed(2) });
+    if (this.data) this.statusEl.textContent = t("lg.derived", { s: fmt(this.data.derivation_seconds, 2) });
   }
 
   showError(detail) {
@@ -309,6 +324,7 @@ class LagrangeMode {
     const L = this.data.latex;
     const rhs = L[key];
     const source = `${lhs} = ${rhs}`;
+    (this.sources ||= new Map()).set(key, { lhs, rhs });
     const math = el("div", { class: `lg-math${small ? " small" : ""}`, dataset: { lgMath: key } });
     tex(math, forDisplay(source), { display: true });
     return el("div", { class: "lg-row" }, el("div", { class: "lg-label" }, label || ""), math, this.copyButton(key, source));
@@ -381,6 +397,22 @@ class LagrangeMode {
       this.section("g", this.row(null, vecTex(this.N.partTex("gravity")), "g")),
       this.section("tau", this.row(null, `${VEC("\\tau")} = M\\ddot{${VEC(TH)}} + n + g`, "tau")),
     );
+    this.fitMath();
+  }
+
+  /** Expressions wider than their card are split into lines that fit (no clipped expression). */
+  fitMath() {
+    for (const math of this.mathEl.querySelectorAll(".lg-math[data-lg-math]")) {
+      const src = this.sources?.get(math.dataset.lgMath);
+      if (!src || !math.clientWidth || math.scrollWidth <= math.clientWidth + 1) continue;
+      math.replaceChildren();
+      math.classList.add("wrap");
+      for (const line of splitLines(src.lhs, src.rhs)) {
+        const div = el("div", { class: "lg-line" });
+        math.append(div);
+        tex(div, `\\displaystyle ${line}`, { display: false });
+      }
+    }
   }
 
   /** A translated string safe inside \text{…}. */

@@ -1,4 +1,4 @@
-// Lesson 4: neighbouring links — ⁱu_{i+1}, ⁱu_Ci and the warning ²₁R·¹u_C2 ≠ ²u_C2 (from
+// Lesson 4: neighbouring links — ⁱuᵢ₊₁, ⁱuCᵢ and the warning ²₁R·¹uC₂ ≠ ²uC₂ (from
 // /api/lessons/widgets/geometry).
 
 import { fmt as fmtNumber } from "/static/js/format.js";
@@ -7,6 +7,24 @@ import { tex } from "/static/js/math.js";
 import { el } from "/static/js/modes/shared/dom.js";
 
 import { cellValue, latest, s, slider, texVec } from "./common.js";
+
+/**
+ * Move the vectors' labels (text.vlabel) down, one by one, until none overlaps another label (the frame
+ * names stay where they are): the arm's vectors are collinear, so their labels met at the midpoints.
+ */
+function declutter(svg) {
+  if (!svg.isConnected) return;
+  const placed = [...svg.querySelectorAll("text:not(.vlabel)")].map((t) => t.getBBox());
+  const hit = (a, b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+  for (const label of svg.querySelectorAll("text.vlabel")) {
+    let box = label.getBBox();
+    for (let k = 0; k < 12 && placed.some((p) => hit(box, p)); k++) {
+      label.setAttribute("y", String(Number(label.getAttribute("y")) + box.height * 0.8));
+      box = label.getBBox();
+    }
+    placed.push(box);
+  }
+}
 
 export function geometryWidget(root, cfg, { lang, notation }) {
   const COLORS = notation.COLOURS;
@@ -32,7 +50,7 @@ export function geometryWidget(root, cfg, { lang, notation }) {
       const ux = dx / len, uy = dy / len, hs = 0.12;
       g.append(s("polygon", { points: `${x2},${y2} ${x2 - ux * hs - uy * hs * 0.5},${y2 - uy * hs + ux * hs * 0.5} ${x2 - ux * hs + uy * hs * 0.5},${y2 - uy * hs - ux * hs * 0.5}`, fill: c }));
     }
-    g.append(s("text", { x: (x1 + x2) / 2 + (off < 0 ? -0.5 : 0.08), y: (y1 + y2) / 2, fill: c, "font-size": 0.17, "font-weight": 700, text: label }));
+    g.append(s("text", { x: (x1 + x2) / 2 + (off < 0 ? -0.5 : 0.08), y: (y1 + y2) / 2, fill: c, "font-size": 0.17, "font-weight": 700, text: label, class: "vlabel" }));
     return g;
   };
   const update = async () => {
@@ -65,8 +83,9 @@ export function geometryWidget(root, cfg, { lang, notation }) {
       svg.append(s("circle", { cx, cy, r: 0.07, fill: "#222" }));
     }
     svg.append(vec(O[1], O[2], COLORS.inertial, "¹u₂", 0.14));
-    svg.append(vec(O[2], C2, COLORS.coriolis, "²u_C2", 0.14));
-    svg.append(vec(O[1], C2, COLORS.tool, "¹u_C2", -0.14));
+    svg.append(vec(O[2], C2, COLORS.coriolis, "²uC₂", 0.14));
+    svg.append(vec(O[1], C2, COLORS.tool, "¹uC₂", -0.14));
+    declutter(svg);
     const rows = [
       ["{}^1\\vec u_2", l2.u_next, "{1}"],
       ["{}^2\\vec u_{C_2}", l2.u_c, "{2}"],

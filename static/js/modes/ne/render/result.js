@@ -47,10 +47,12 @@ export function renderInputs(u, e, t) {
     return el(
       "tr",
       {},
-      el("th", { scope: "row" }, texEl("span", inp.symbol)),
+      // symbol with unit and frame under it: two columns, so a 3×3 matrix fits the side box at 1366 px
+      el("th", { scope: "row" }, texEl("span", inp.symbol),
+        el("span", { class: "ne-in-meta" },
+          el("span", { class: "ne-in-unit", title: t("ne.col.unit"), text: inp.unit || "–" }),
+          el("span", { class: "ne-in-frame", title: t("ne.col.frame"), text: inp.frame == null ? "" : `{${inp.frame}}` }))),
       el("td", { class: "ne-in-value", "data-value": JSON.stringify(v) }, texEl("span", source)),
-      el("td", { class: "ne-in-unit", text: inp.unit || "–" }),
-      el("td", { class: "ne-in-frame", text: inp.frame == null ? "–" : `{${inp.frame}}` }),
     );
   });
   u.inputs.replaceChildren(
@@ -61,7 +63,7 @@ export function renderInputs(u, e, t) {
       el(
         "thead",
         {},
-        el("tr", {}, ...["symbol", "value", "unit", "frame"].map((c) => el("th", { scope: "col", text: t(`ne.col.${c}`) }))),
+        el("tr", {}, ...["symbol", "value"].map((c) => el("th", { scope: "col", text: t(`ne.col.${c}`) }))),
       ),
       el("tbody", {}, ...rows),
     ),
