@@ -32,7 +32,7 @@ def _model():
     symbols of :mod:`..symbolic.names` (derived once per process, ~2 s)."""
     model = derive(builtin_robot("lecture-2link"), symbolic=True)
     swap = {s: symbol(str(s)) for e in (model.M, model.tau, model.e_kin) for s in e.free_symbols}
-    return tuple(sp.sympify(x).xreplace(swap) for x in (model.M, model.n, model.g, model.tau, model.e_kin))
+    return tuple(x.xreplace(swap) for x in (model.M, model.n, model.g, model.tau, model.e_kin))
 
 
 @cache

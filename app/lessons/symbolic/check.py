@@ -39,9 +39,18 @@ def _split(names) -> tuple[list[sp.Symbol], list[sp.Symbol]]:
     return angles, motion
 
 
+def _expr(x) -> sp.Expr:
+    """A reference or mistake (a sympy expression made by a generator, or a plain number) as sympy."""
+    if isinstance(x, sp.Basic):
+        return x
+    if isinstance(x, int | float):
+        return sp.Number(x)
+    raise TypeError(f"a symbolic reference must be a sympy expression, got {type(x).__name__}")
+
+
 def field_symbols(f: Field) -> tuple[str, ...]:
     """The names the field allows: its own list, or the reference's free symbols."""
-    return f.symbols or tuple(sorted(str(s) for s in sp.sympify(f.reference).free_symbols))
+    return f.symbols or tuple(sorted(str(s) for s in _expr(f.reference).free_symbols))
 
 
 def equal(a: sp.Expr, b: sp.Expr, names) -> bool:
@@ -123,7 +132,7 @@ def check_field(f: Field, raw, lang: str) -> tuple[bool, str]:
     """(correct, message) for one symbolic field; raises AnswerError for text outside the grammar."""
     names = field_symbols(f)
     s = read(f, raw)
-    r = sp.sympify(f.reference)
+    r = _expr(f.reference)
     angles, motion = _split(names)
     ts, tr = terms(s, angles, motion), terms(r, angles, motion)
     syms = sorted(s.free_symbols | r.free_symbols, key=str)
@@ -135,10 +144,18 @@ def check_field(f: Field, raw, lang: str) -> tuple[bool, str]:
         return True, ""
     else:
         diff = None
+
+    def same(other: sp.Expr) -> bool:  # s ≡ other, with the student's terms computed once
+        to = terms(other, angles, motion)
+        both = sorted(s.free_symbols | other.free_symbols, key=str)
+        if ts is not None and to is not None:
+            return not difference(ts, to) and numerically_equal(s, other, both)
+        return numerically_equal(s, other, both, points=6)
+
     for m in f.mistakes:
-        if equal(s, sp.sympify(m.value), names):
+        if same(_expr(m.value)):
             return False, m.message.get(lang) if isinstance(m.message, Text) else ui.t(m.message, lang)
-    if r != 0 and equal(s, -r, names):
+    if r != 0 and same(-r):
         return False, ui.t("fb.sym.sign_all", lang)
     if diff:
         return False, _messages(diff, f, names, lang)

@@ -70,9 +70,9 @@ _LATEX = [
     (re.compile(r"\\dot\s*\{?\s*\\?(theta|θ)\s*\}?"), "dtheta"),
     (re.compile(r"\\(cdot|times)"), "*"),
     (re.compile(r"\\(left|right)\b"), ""),
-    (re.compile(r"\\(?=[A-Za-z])"), ""),
+    (re.compile(r"\\(?=[A-Za-z])"), " "),
 ]
-_SUB = re.compile(r"_\{?\s*(\d+)\s*\}?")  # theta_{12} → theta12
+_SUB = re.compile(r"_(?:\{\s*(\d+)\s*\}|(\d+))")  # theta_{12} → theta12
 _COMMA = re.compile(r"(?<=\d),(?=\d)")  # decimal comma
 _TOKEN = re.compile(
     r"\s*(?:(?P<num>\d+(?:\.\d*)?(?:[eE][+-]?\d+)?|\.\d+)"
@@ -102,7 +102,7 @@ def normalise(text: str) -> str:
         s = s.replace(a, b)
     for rx, b in _LATEX:
         s = rx.sub(b, s)
-    s = _SUB.sub(r"\1", s)
+    s = _SUB.sub(lambda m: m.group(1) or m.group(2), s)
     return _COMMA.sub(".", s)
 
 
@@ -269,7 +269,7 @@ class _Parser:
             return self.call(FUNCS[text.lower()])
         if text == "pi":
             return _Node(sp.pi, 1)
-        return self.name(text)
+        return self.name(text, pos)
 
     def number(self, text: str) -> sp.Expr:
         if len(text) > 24:
@@ -282,7 +282,7 @@ class _Parser:
             raise AnswerError("sym.number_big")
         return sp.Rational(f.numerator, f.denominator)
 
-    def name(self, text: str) -> _Node:
+    def name(self, text: str, pos: int) -> _Node:
         for t in (text, text.lower()):
             if t in self.table:
                 e = self.table[t]
@@ -290,10 +290,10 @@ class _Parser:
         parts = self.split(text)
         if parts is None:
             raise AnswerError("sym.unknown_name", name=_show(text), allowed=self.allowed)
-        e = sp.Integer(1)
-        for p in parts:
-            e = e * self.table[p]
-        return _Node(e, 2 ** sum(1 for p in parts if self.table[p].func in (sp.sin, sp.cos)))
+        # a1a2 → the tokens a1 a2 (so that m2a2^2 is m2·a2², as written)
+        self.toks[self.i - 1 : self.i] = [("name", p, pos) for p in parts]
+        self.i -= 1
+        return self.primary()
 
     def split(self, text: str) -> list[str] | None:
         """``a1a2`` → [a1, a2]: the longest known names from the left, or None."""
