@@ -233,3 +233,19 @@ def test_the_check_view_draws_the_students_vectors_beside_the_reference():
     view = res.view()
     assert {"reference-omegad-2", "yours-omegad-2"} <= set(view.vectors)
     assert not np.allclose(view.vectors["reference-omegad-2"][1], view.vectors["yours-omegad-2"][1])
+
+
+def test_the_view_draws_a_newton_euler_step_and_follows_sliders():
+    arm = rd.load_robot("lecture-2link")
+    view = rd.show(arm, {"q": [0.3, 0.2], "qd": [1.0, 0.5], "qdd": [0.0, 0.0]}, live=False)
+    drawn = view.step(2)  # forward pass, link 1, third quantity: ¹v̇₁
+    assert [d["current"] for d in drawn.values()] == [False, False, True]
+    assert set(view.vectors) == set(drawn)
+    with pytest.raises(IndexError):
+        view.step(999)
+    widgets = pytest.importorskip("ipywidgets")
+    box = view.sliders()
+    assert isinstance(box, widgets.VBox) and len(box.children) == 2
+    before = view.state.q.copy()
+    box.children[1].value = -0.7
+    assert view.state.q[1] == pytest.approx(-0.7) and view.state.q[0] == before[0]

@@ -144,13 +144,6 @@ class State:
             vec("n_N", options.get("n_N"), 3),
         )
 
-    def replace(self, **changes) -> State:
-        """A copy with some fields changed (arrays are checked again)."""
-        fields = {k: getattr(self, k) for k in ("q", "qd", "qdd", "gravity", "friction", "f_N", "n_N")}
-        return State(
-            **{k: None if v is None else np.asarray(v, dtype=float) for k, v in {**fields, **changes}.items()}
-        )
-
 
 def as_state(robot: Robot, state=None, **given) -> State:
     """``state`` (a :class:`State`, a mapping with q, qd, qdd, … keys, or None) updated by ``given``."""

@@ -366,6 +366,22 @@ class MeshcatView:
         node["head"].set_object(mg.Cylinder(head, radiusTop=0.0, radiusBottom=0.016 * L), mat)
         node["head"].set_transform(_pose(_rot_y_to(d), o + (shaft + 0.5 * head) * d))
 
+    def step(self, k: int) -> dict:
+        """Draw step ``k`` of the Newton–Euler walk at the current state as the lab's stepper does
+        (:func:`.stepper_view.draw_step`: this equation's vector bold, the pass's earlier ones faint);
+        returns what was drawn ({name: quantity, index, current})."""
+        from app.dynamics.newton_euler import newton_euler
+        from app.explain.equations import explain
+
+        from .stepper_view import draw_step
+
+        s = self.state
+        tr = newton_euler(self.robot, s.q, s.qd, s.qdd, gravity=s.gravity, f_N=s.f_N, n_N=s.n_N)
+        eqs = explain(self.robot, tr, s.q, s.qd, s.qdd, gravity=s.gravity, f_N=s.f_N, n_N=s.n_N)
+        if not 0 <= k < len(eqs):
+            raise IndexError(f"step {k} does not exist; the walk has steps 0 … {len(eqs) - 1}")
+        return draw_step(self, self.robot, eqs, k)
+
     def clear_vectors(self) -> None:
         self.vis[f"{ROOT}/vectors"].delete()
         self.vectors.clear()
