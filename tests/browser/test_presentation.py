@@ -47,16 +47,22 @@ def _present(page, scale: float) -> None:
 
 @pytest.mark.parametrize("lang", ["de", "en"])
 @pytest.mark.parametrize(("width", "height"), SIZES, ids=lambda v: str(v))
-def test_presentation_at_2x_shows_table_and_view_without_scrolling(browser, base_url, shot, lang, width, height):
+def test_presentation_at_2x_shows_table_and_view_without_scrolling(
+    browser, base_url, shot, lang, width, height
+):
     ctx = browser.new_context(base_url=base_url, viewport={"width": width, "height": height})
-    ctx.route("**/viser/**", lambda r: r.fulfill(status=200, content_type="text/html", body="<body>3D</body>"))
+    ctx.route(
+        "**/viser/**", lambda r: r.fulfill(status=200, content_type="text/html", body="<body>3D</body>")
+    )
     page = ctx.new_page()
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
     try:
         open_lab(page, f"/lab/panda?lang={lang}&qd=0.5,-0.4,0.3,0.2,-0.1,0.2,0.3&qdd=1,1,1,1,1,1,1")
         settled(page)
-        size_1x = page.evaluate("() => parseFloat(getComputedStyle(document.querySelector('td.num')).fontSize)")
+        size_1x = page.evaluate(
+            "() => parseFloat(getComputedStyle(document.querySelector('td.num')).fontSize)"
+        )
         _present(page, 2)
         page.wait_for_function("() => window.__robodyn.lastSent.overlays.label_scale === 2")
         settled(page)
@@ -176,15 +182,31 @@ CAM = "1.5,-0.8,1.1,0,0,0.4,0,0,1"  # an explicit camera (position, look-at, up 
 FIVE = [
     # (robot, state for robodynLab.setState, mode, stepper steps forward, camera: a preset button, an
     #  explicit view through the link, or None = as before; "common": the arcs' common-scale switch)
-    ("puma560", {"q": [0.1234567890123, -0.7, 0.3, 1e-9, 0.5, -1.1], "qd": [0.3, 0.2, -0.1, 0, 0, 0.7]}, "live", 0, "front"),
     (
         "puma560",
-        {"qdd": [1.5, -2.25, 0.125, 3.3333333333333335, 0, 0], "gravity_on": False, "parts": ["total", "inertial"]},
+        {"q": [0.1234567890123, -0.7, 0.3, 1e-9, 0.5, -1.1], "qd": [0.3, 0.2, -0.1, 0, 0, 0.7]},
+        "live",
+        0,
+        "front",
+    ),
+    (
+        "puma560",
+        {
+            "qdd": [1.5, -2.25, 0.125, 3.3333333333333335, 0, 0],
+            "gravity_on": False,
+            "parts": ["total", "inertial"],
+        },
         "live",
         0,
         "common",
     ),
-    ("puma560", {"friction_on": False, "frames": True, "vectors": True, "units": "rad", "fN": [1, -2, 0.5]}, "ne", 3, "top"),
+    (
+        "puma560",
+        {"friction_on": False, "frames": True, "vectors": True, "units": "rad", "fN": [1, -2, 0.5]},
+        "ne",
+        3,
+        "top",
+    ),
     ("puma560", {"q": [0.2, 0.1, -0.4, 0.3, 0.2, 0.1], "gravity_on": True}, "live", 0, CAM),
     ("lecture-2link", {"q": [0.7, -1.3], "qd": [0.25, -0.5], "qdd": [1, 2]}, "ne", 5, "side"),
 ]
@@ -222,11 +244,14 @@ def _set_up(page, robot, state, mode, steps, cam, lang):
     page.evaluate("(m) => window.robodynLab.setMode(m)", mode)
     settled(page)
     if mode == "ne":
-        page.wait_for_function("() => window.__robodynStepper && window.__robodynStepper.active", timeout=15_000)
+        page.wait_for_function(
+            "() => window.__robodynStepper && window.__robodynStepper.active", timeout=15_000
+        )
         for _ in range(steps):
             page.keyboard.press("ArrowRight")
         page.wait_for_function(
-            "() => new URLSearchParams(location.search).get('step') === window.__robodynStepper.key", timeout=10_000
+            "() => new URLSearchParams(location.search).get('step') === window.__robodynStepper.key",
+            timeout=10_000,
         )
 
 
@@ -258,7 +283,22 @@ def _wait_entry(page, index: int, robot: str, mode: str):
 
 
 def _same(got: dict, want: dict):
-    keys = ("robot", "mode", "q", "qd", "qdd", "g", "fr", "fN", "nN", "parts", "frames", "vectors", "units", "step")
+    keys = (
+        "robot",
+        "mode",
+        "q",
+        "qd",
+        "qdd",
+        "g",
+        "fr",
+        "fN",
+        "nN",
+        "parts",
+        "frames",
+        "vectors",
+        "units",
+        "step",
+    )
     for key in (*keys, "cam", "view"):
         assert got[key] == want[key], (key, got[key], want[key])  # exact: floats bit for bit
     assert got["values"] == want["values"]
@@ -267,13 +307,17 @@ def _same(got: dict, want: dict):
 @pytest.mark.parametrize("lang", ["de", "en"])
 def test_sequence_of_five_states_exported_imported_and_stepped(browser, base_url, tmp_path, shot, lang):
     def new_page(ctx):
-        ctx.route("**/viser/**", lambda r: r.fulfill(status=200, content_type="text/html", body="<body>3D</body>"))
+        ctx.route(
+            "**/viser/**", lambda r: r.fulfill(status=200, content_type="text/html", body="<body>3D</body>")
+        )
         pg = ctx.new_page()
         pg.errors = []
         pg.on("pageerror", lambda exc: pg.errors.append(str(exc)))
         return pg
 
-    ctx = browser.new_context(base_url=base_url, viewport={"width": 1600, "height": 900}, accept_downloads=True)
+    ctx = browser.new_context(
+        base_url=base_url, viewport={"width": 1600, "height": 900}, accept_downloads=True
+    )
     page = new_page(ctx)
     want = []
     try:
@@ -288,7 +332,11 @@ def test_sequence_of_five_states_exported_imported_and_stepped(browser, base_url
         assert math.copysign(1, want[0]["q"][3]) == 1 and want[0]["q"][0] == 0.1234567890123
         # the cameras as set: presets, the explicit view of the link, the common scale
         assert [w["cam"] for w in want] == ["front", "front", "top", CAM, "side"]
-        assert want[3]["view"]["camera"] == {"position": [1.5, -0.8, 1.1], "look_at": [0, 0, 0.4], "up": [0, 0, 1]}
+        assert want[3]["view"]["camera"] == {
+            "position": [1.5, -0.8, 1.1],
+            "look_at": [0, 0, 0.4],
+            "up": [0, 0, 1],
+        }
         assert [w["view"]["scale"] for w in want[:3]] == ["part", "common", "common"]
         with page.expect_download() as dl:
             page.locator('#sequence [data-seq="export"]').click()
@@ -328,7 +376,9 @@ def test_sequence_of_five_states_exported_imported_and_stepped(browser, base_url
         _wait_entry(page, 3, want[3]["robot"], want[3]["mode"])
         _same(_snapshot(page, want[3]), want[3])
         page.go_back()
-        page.wait_for_function("() => window.robodynLab && window.robodynLab.robot && window.robodynLab.robot.id")
+        page.wait_for_function(
+            "() => window.robodynLab && window.robodynLab.robot && window.robodynLab.robot.id"
+        )
         page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
         assert page.errors == []
     finally:
@@ -339,7 +389,9 @@ def test_sequence_of_five_states_exported_imported_and_stepped(browser, base_url
     page = new_page(ctx)
     try:
         open_lab(page, link.replace(base_url, ""))
-        page.wait_for_function("() => window.__robodynSequence && window.__robodynSequence.current().count === 5")
+        page.wait_for_function(
+            "() => window.__robodynSequence && window.__robodynSequence.current().count === 5"
+        )
         _wait_entry(page, 0, want[0]["robot"], want[0]["mode"])
         _same(_snapshot(page, want[0]), want[0])
         assert "sequence=" not in page.evaluate("() => location.search")  # read once, not carried along
@@ -401,7 +453,9 @@ def test_back_returns_to_the_previous_state(page):
 def test_sequence_keeps_simulation_settings(page):
     """The simulation's settings (source, gains, target, speed, dt) are URL keys: an entry restores them."""
     open_lab(page, "/lab/planar-3r?lang=en&mode=sim")
-    page.wait_for_function("() => document.querySelector('[data-mode-panel=sim]').dataset.simStatus === 'ready'")
+    page.wait_for_function(
+        "() => document.querySelector('[data-mode-panel=sim]').dataset.simStatus === 'ready'"
+    )
     page.locator('[data-sim-setting="source"]').select_option("pd")
     page.locator('[data-sim-setting="speed"]').select_option("0.5")
     page.locator('[data-sim-setting="dt"]').select_option("0.002")
