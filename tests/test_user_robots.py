@@ -190,6 +190,16 @@ def test_an_unreadable_mesh_or_one_outside_the_upload_never_refuses_the_robot(tm
     assert [g.meshPath.rsplit("/", 1)[-1] for g in robot.visual_model.geometryObjects] == ["hand.dae"]
 
 
+def test_a_refused_package_leaves_nothing_in_the_data_folder(tmp_path):
+    bad = URDF.replace('<mass value="1.5"/>', '<mass value="-1.5"/>')
+    with app_client(tmp_path) as c:
+        r = post_zip(c, zipped({"urdf/mine.urdf": bad.encode(), **mesh_files()}))
+        assert r.status_code == 422 and "l1" in r.json()["detail"]
+    data = tmp_path / "data"
+    assert not any((data / "blobs").rglob("*.*")) and not any((data / "blobs").rglob("??/*"))
+    assert not any((data / "packages").iterdir())
+
+
 def test_over_the_triangle_budget_the_largest_meshes_are_dropped(tmp_path, files, monkeypatch):
     monkeypatch.setattr(package, "MAX_TRIANGLES", 100)
     with app_client(tmp_path) as c:

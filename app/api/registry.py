@@ -111,9 +111,14 @@ class RobotRegistry:
         pkg = package.collect(files, urdf_path=urdf_path, tip=tip, locked=locked)
         definition = package.urdf_definition(pkg)
         rid = package.definition_id(definition)
-        if self.store.get(rid) is None:
-            self.store.put_files(pkg.files)
-        return self.add_definition(definition)
+        if self.store.get(rid) is not None:
+            return self.get(rid)
+        new = self.store.put_files(pkg.files)
+        try:
+            return self.add_definition(definition)
+        except ModelError:
+            self.store.forget(rid, new)  # a refused robot leaves nothing in the data folder
+            raise
 
     def add_definition(self, definition: dict) -> Robot:
         rid = package.definition_id(definition)

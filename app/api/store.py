@@ -72,10 +72,10 @@ class RobotStore:
     def blob(self, sha: str) -> Path:
         return self.dir / "blobs" / sha[:2] / sha
 
-    def put_files(self, files: dict[str, bytes]) -> dict[str, str]:
-        """Store each file once by its SHA-256; returns path → SHA-256."""
-        out = {}
-        for path, data in files.items():
+    def put_files(self, files: dict[str, bytes]) -> list[str]:
+        """Store each file once by its SHA-256; returns the SHA-256 of the files that were new."""
+        new = []
+        for data in files.values():
             sha = hashlib.sha256(data).hexdigest()
             target = self.blob(sha)
             if not target.is_file():
@@ -83,8 +83,14 @@ class RobotStore:
                 tmp = target.with_name(f".{sha}.{threading.get_ident()}.tmp")
                 tmp.write_bytes(data)
                 os.replace(tmp, target)
-            out[path] = sha
-        return out
+                new.append(sha)
+        return new
+
+    def forget(self, robot_id: str, new_blobs: list[str]) -> None:
+        """Remove what a refused upload left: its package tree and the blobs it added."""
+        shutil.rmtree(self.dir / "packages" / robot_id, ignore_errors=True)
+        for sha in new_blobs:
+            self.blob(sha).unlink(missing_ok=True)
 
     def tree(self, robot_id: str, files: dict[str, str]) -> Path:
         """The package folder of ``robot_id`` with ``files`` (path → SHA-256) in place, made if missing."""

@@ -4,6 +4,7 @@ warnings, offers the tip links of a tree and a download; "More robots" lists exa
 
 from __future__ import annotations
 
+import base64
 import io
 import zipfile
 
@@ -99,6 +100,27 @@ def test_a_package_with_its_own_meshes_through_the_start_page(
     page.click("#add-submit")
     page.wait_for_function(
         "(id) => document.querySelector('#add-success a')?.getAttribute('href') === `/lab/${id}`", arg=rid
+    )
+    # dropped on the drop zone (a DataTransfer holding the zip): the same robot again
+    page.evaluate(
+        """(b64) => {
+            const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+            const dt = new DataTransfer();
+            dt.items.add(new File([bytes], "dropped.zip", { type: "application/zip" }));
+            const zone = document.querySelector("#drop-zone");
+            for (const type of ["dragenter", "dragover", "drop"]) {
+                const init = { dataTransfer: dt, bubbles: true, cancelable: true };
+                zone.dispatchEvent(new DragEvent(type, init));
+            }
+        }""",
+        base64.b64encode(zip_path.read_bytes()).decode(),
+    )
+    page.wait_for_function("() => document.querySelector('#pkg-info').textContent.includes('dropped.zip')")
+    page.click("#add-submit")
+    page.wait_for_function(
+        "(id) => document.querySelector('#add-busy').hidden && "
+        "document.querySelector('#add-success a')?.getAttribute('href') === `/lab/${id}`",
+        arg=rid,
     )
     # another tip: another robot, sent again with the choice
     page.select_option("#tip-select", "sensor")
