@@ -21,6 +21,7 @@ from app.dynamics.chain import frame_poses
 from app.dynamics.library import builtin_robot
 from app.notation import PART_ORDER, PARTS
 from app.viewer import overlays as ov
+from app.viewer import scales as sc
 
 from .viewer_robots import ROBOTS, rpr_robot
 
@@ -131,7 +132,7 @@ def test_prismatic_arrow_runs_along_the_axis_and_saturates():
     lay = ov.OverlayLayout.from_robot(robot)
     q = [0.3, 0.25, -0.4]
     axes = ov.joint_axes(lay, *poses(robot, q))
-    f = np.array([0.0, 0.5 * ov.nice_ceil(lay.force_ref), 0.0])  # half the common scale
+    f = np.array([0.0, 0.5 * sc.nice_ceil(lay.force_ref), 0.0])  # half the common scale
     arcs = ov.torque_arcs(lay, axes, {"total": f, "tool": -10 * f}, {"total", "tool"}, mode="common")
     k, j = PART_ORDER.index("total"), 1
     assert arcs.length[k, j] == pytest.approx(0.5 * lay.prismatic_ref_length)
@@ -240,13 +241,13 @@ def test_part_scales_make_every_non_zero_part_readable():
             assert not arcs.angle[k].any()  # nothing drawn for zeros
             continue
         top = np.abs(arcs.angle[k]).max()
-        assert math.radians(96) - 1e-9 <= top <= ov.AUTO_ANGLE + 1e-9, (part, math.degrees(top))
-        assert scale == ov.nice_ceil(np.abs(v).max() * ov.QUARTER / ov.AUTO_ANGLE)
+        assert math.radians(96) - 1e-9 <= top <= sc.AUTO_ANGLE + 1e-9, (part, math.degrees(top))
+        assert scale == sc.nice_ceil(np.abs(v).max() * sc.QUARTER / sc.AUTO_ANGLE)
         drawn = np.abs(arcs.angle[k]) * lay.radii[k]
         assert np.all(drawn[v != 0] >= 1.5 * lay.head_length - 1e-12), part
         assert not arcs.saturated[k].any()
     rows = ov.arc_rows(lay, axes, arcs)
-    assert rows["coriolis"][0]["scale"] == ov.nice_ceil(0.8 * 90 / 240)
+    assert rows["coriolis"][0]["scale"] == sc.nice_ceil(0.8 * 90 / 240)
     common = ov.torque_arcs(lay, axes, values, values, mode="common")
     kc, kg = PART_ORDER.index("coriolis"), PART_ORDER.index("gravity")
     assert common.angle[kc, 0] / common.angle[kg, 0] == pytest.approx(0.8 / 19.0)

@@ -21,7 +21,8 @@ from app.notation import NOTATION_JSON, PART_ORDER
 from app.viewer import camera as cam
 from app.viewer.colors import PART_COLORS
 from app.viewer.geometry import robot_pieces
-from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX, SATURATED_HEAD, nice_ceil
+from app.viewer.overlays import MAX_ANGLE, PRISMATIC_MAX, SATURATED_HEAD
+from app.viewer.scales import nice_ceil
 from app.viewer.scene import RobotScene
 
 from .viewer_robots import ROBOTS, rpr_robot

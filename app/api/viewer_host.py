@@ -31,7 +31,7 @@ from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic import BaseModel, ConfigDict
 
 from app.viewer import camera as cam
-from app.viewer.overlays import SCALE_MODES
+from app.viewer.scales import SCALE_MODES, scale_rows
 
 from .sessions import SessionManager
 
@@ -166,8 +166,6 @@ def view_info(session) -> dict:
             out["client"] = None
     scene = session.scene
     if scene is not None and scene._arcs is not None:
-        from app.viewer.overlays import scale_rows
-
         out["scales"] = scale_rows(scene._arcs[1])
     return out
 

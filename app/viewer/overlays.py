@@ -21,7 +21,7 @@ Torque overlays (lecture eq. 8.1 parts):
 Scales (:func:`part_scales`), switchable per scene:
 
 * ``"part"`` (default): each part its own scale, the smallest 1-2-5 number with which the part's largest
-  |value| sweeps at most :data:`AUTO_ANGLE` = 240° (so at least 96°): Coriolis 0.8 N·m next to 19 N·m
+  |value| sweeps at most 240° (:mod:`app.viewer.scales`) (so at least 96°): Coriolis 0.8 N·m next to 19 N·m
   of gravity is as readable as the gravity; non-zero values below that get at least the arc of
   1.5 arrowheads (:func:`min_angles`), so that no non-zero part vanishes;
 * ``"common"``: one scale for all parts, from τ_ref (f_ref), the largest gravity torque (force) of the
@@ -36,8 +36,6 @@ Use: ``layout = OverlayLayout.from_robot(robot)`` once; per state, with pinocchi
 >>> import math
 >>> MAX_ANGLE == math.radians(270.0), SEGMENTS_PER_JOINT
 (True, 50)
->>> [nice_ceil(x) for x in (0.0, 0.8, 1.0, 1.3, 3.7, 19.0, 0.0041)]
-[0.0, 1.0, 1.0, 2.0, 5.0, 20.0, 0.005]
 >>> (quat_z_to(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])) + 0.0).round(4).tolist()  # wxyz
 [[1.0, 0.0, 0.0, 0.0], [0.7071, 0.0, 0.7071, 0.0]]
 >>> bases, direction, head = arrow_geometry(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.5]]), head_length=0.1)
@@ -57,29 +55,15 @@ import numpy as np
 from app.dynamics.chain import Robot
 from app.notation import DASHES, PART_ORDER, PARTS
 
+from .scales import QUARTER, Scales, part_scales
+
 ARC_SEGMENTS = 48  # segments per arc (or per prismatic arrow shaft): fine enough for the dash patterns
 SEGMENTS_PER_JOINT = ARC_SEGMENTS + 2  # + two saturation ticks
 MAX_ANGLE = math.radians(270.0)  # rad, the longest arc (saturated beyond)
-QUARTER = 0.5 * math.pi  # the angle of one scale unit s_τ
-AUTO_ANGLE = math.radians(240.0)  # "part" scale: the largest |value| of a part sweeps at most this
 PRISMATIC_MAX = 2.5  # saturation length in units of ℓ_ref
-PRISMATIC_AUTO = 2.0  # "part" scale: the longest prismatic arrow, in units of ℓ_ref
 DASH_UNIT = 0.022  # one unit of the dash patterns (twice the arcs' thickness), in units of the size
-SCALE_MODES = ("part", "common")
 #: the saturated arrowheads are drawn this much larger than the normal ones (besides the two ticks)
 SATURATED_HEAD = 1.6
-
-
-def nice_ceil(x: float) -> float:
-    """The smallest number 1, 2 or 5 · 10^k that is ≥ ``x`` (0 for x ≤ 0)."""
-    if not x > 0.0 or not math.isfinite(x):
-        return 0.0
-    e = math.floor(math.log10(x))
-    for m in (1.0, 2.0, 5.0, 10.0):
-        v = m * 10.0**e
-        if v >= x * (1.0 - 1e-12):
-            return float(f"{v:.12g}")
-    return 10.0 ** (e + 1)  # pragma: no cover - unreachable
 
 
 def robot_size(robot: Robot) -> float:
@@ -256,56 +240,6 @@ class TorqueArcs(NamedTuple):
     tangent: np.ndarray
     head_scale: np.ndarray
     scales: Scales
-
-
-class Scales(NamedTuple):
-    """The scales of the parts (P,) in PART_ORDER: ``torque`` N·m per quarter turn (90°) of arc,
-    ``force`` N per ℓ_ref of arrow; ``mode`` "part" or "common"."""
-
-    mode: str
-    torque: np.ndarray
-    force: np.ndarray
-
-
-def scale_rows(arcs: TorqueArcs) -> dict:
-    """The scales drawn, JSON-ready: ``{"mode", "parts": {part: {"torque": N·m per 90°, "force": N per
-    ℓ_ref}}}`` (what the legend shows)."""
-    return {
-        "mode": arcs.scales.mode,
-        "parts": {
-            part: {"torque": float(arcs.scales.torque[k]), "force": float(arcs.scales.force[k])}
-            for k, part in enumerate(PART_ORDER)
-        },
-    }
-
-
-def nice_ceil_array(x: np.ndarray) -> np.ndarray:
-    """:func:`nice_ceil` element-wise (0 where x ≤ 0)."""
-    x = np.asarray(x, dtype=float)
-    pos = x > 0.0
-    safe = np.where(pos, x, 1.0)
-    p = 10.0 ** np.floor(np.log10(safe))
-    m = safe / p * (1.0 - 1e-12)
-    nice = np.where(m <= 1.0, 1.0, np.where(m <= 2.0, 2.0, np.where(m <= 5.0, 5.0, 10.0))) * p
-    return np.where(pos, nice, 0.0)
-
-
-def part_scales(layout: OverlayLayout, v: np.ndarray, mode: str = "part") -> Scales:
-    """The scales for the values ``v`` (P, n): see the module docstring. In "part" mode a part whose
-    values are all zero (or that has no joint of a kind) keeps the common scale."""
-    if mode not in SCALE_MODES:
-        raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(SCALE_MODES)}")
-    P = len(PART_ORDER)
-    torque = np.full(P, nice_ceil(0.5 * layout.torque_ref))  # common: τ_ref ≈ half a turn
-    force = np.full(P, nice_ceil(layout.force_ref))  # f_ref ≈ ℓ_ref
-    if mode == "part":
-        a = np.abs(v)
-        pri = layout.prismatic
-        top_t = np.where(pri, 0.0, a).max(axis=1)
-        top_f = np.where(pri, a, 0.0).max(axis=1)
-        torque = np.where(top_t > 1e-9, nice_ceil_array(top_t * (QUARTER / AUTO_ANGLE)), torque)
-        force = np.where(top_f > 1e-9, nice_ceil_array(top_f / PRISMATIC_AUTO), force)
-    return Scales(mode, torque, force)
 
 
 def min_angles(layout: OverlayLayout) -> np.ndarray:

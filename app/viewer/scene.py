@@ -39,6 +39,7 @@ from . import overlays as ov
 from .arrows import Arrows
 from .colors import HIGHLIGHT_RGB, PART_COLORS, U_C_RGB, U_NEXT_RGB
 from .geometry import robot_pieces
+from .scales import SCALE_MODES, scale_rows
 from .trace import LABEL_SCREEN_SCALE, Trace
 
 GHOST_OPACITY = 0.3
@@ -101,8 +102,8 @@ class RobotScene:
         self._prismatic = lay.prismatic
         self._F = lay.F
 
-        if scale not in ov.SCALE_MODES:
-            raise ValueError(f"unknown scale mode {scale!r}; expected one of {list(ov.SCALE_MODES)}")
+        if scale not in SCALE_MODES:
+            raise ValueError(f"unknown scale mode {scale!r}; expected one of {list(SCALE_MODES)}")
         self.scale_mode = scale
         self._build_nodes()
         self._arcs: tuple[ov.JointAxes, ov.TorqueArcs] | None = None
@@ -432,7 +433,7 @@ class RobotScene:
                     "see_through": self._see_through,
                     "label_scale": self.label_scale,
                 },
-                "scale": ov.scale_rows(self._arcs[1]),
+                "scale": scale_rows(self._arcs[1]),
                 "torque_ref": self.torque_ref,
                 "force_ref": self.force_ref,
                 "prismatic_ref_length": self.prismatic_ref_length,
@@ -485,8 +486,8 @@ class RobotScene:
 
     def set_scale_mode(self, mode: str) -> None:
         """``"part"`` (each part its own scale) or ``"common"`` (one scale); redraws the last state."""
-        if mode not in ov.SCALE_MODES:
-            raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(ov.SCALE_MODES)}")
+        if mode not in SCALE_MODES:
+            raise ValueError(f"unknown scale mode {mode!r}; expected one of {list(SCALE_MODES)}")
         with self._lock:
             self._check_alive()
             if mode == self.scale_mode:
