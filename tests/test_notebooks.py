@@ -5,6 +5,7 @@ check names what is missing (and passes with a correct solution in place of the 
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import sys
 from pathlib import Path
@@ -17,10 +18,9 @@ from nbclient import NotebookClient
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
 FIX = ROOT / "tests" / "fixtures" / "exercises"
-sys.path.insert(0, str(NOTEBOOKS))
-import build  # noqa: E402  (notebooks/build.py writes the notebooks)
-
-sys.path.remove(str(NOTEBOOKS))
+_spec = importlib.util.spec_from_file_location("robodyn_notebooks_build", NOTEBOOKS / "build.py")
+build = importlib.util.module_from_spec(_spec)  # notebooks/build.py writes the notebooks
+_spec.loader.exec_module(build)
 
 
 @pytest.fixture(scope="module")
