@@ -71,14 +71,19 @@ def test_presentation_at_2x_shows_table_and_view_without_scrolling(
         m = page.evaluate(
             """() => {
               const r = (sel) => document.querySelector(sel).getBoundingClientRect().toJSON();
-              const vis = (sel) => { const e = document.querySelector(sel); return !!e && e.getClientRects().length > 0; };
+              const vis = (sel) => {
+                const e = document.querySelector(sel);
+                return !!e && e.getClientRects().length > 0;
+              };
+              const stage = document.querySelector('.stage');
               const scroll = document.querySelector('#numbers .table-scroll');
               return {W: innerWidth, H: innerHeight,
                       docW: document.documentElement.scrollWidth, docH: document.documentElement.scrollHeight,
                       bodyW: document.body.scrollWidth, bodyH: document.body.scrollHeight,
                       table: r('#numbers .card-table'), view: r('.viewer-wrap'),
-                      tableScroll: [scroll.scrollWidth, scroll.clientWidth, scroll.scrollHeight, scroll.clientHeight],
-                      stage: [document.querySelector('.stage').scrollHeight, document.querySelector('.stage').clientHeight],
+                      tableScroll: [scroll.scrollWidth, scroll.clientWidth,
+                                    scroll.scrollHeight, scroll.clientHeight],
+                      stage: [stage.scrollHeight, stage.clientHeight],
                       topbar: vis('.topbar'), panel: vis('.panel'), tabs: vis('#mode-tabs'),
                       bars: vis('#numbers .card-bars'), heat: vis('#numbers .card-heat'),
                       font: parseFloat(getComputedStyle(document.querySelector('td.num')).fontSize),
@@ -161,18 +166,13 @@ def test_3d_labels_follow_the_font_scale(viewer_context, api):
             break
         page.wait_for_timeout(100)
     assert label_scale() == 2
-    # a bad value is refused with a message, not a 500
-    sent = page.evaluate(
-        """() => new Promise((resolve) => {
-             const ws = new WebSocket(location.origin.replace('http', 'ws') + window.robodynLab.session.ws);
-             ws.onopen = () => ws.send(JSON.stringify({type: 'state', seq: 1, ...window.robodynLab.stateFields(),
-                                                        overlays: {label_scale: 40}}));
-             ws.onmessage = (ev) => { resolve(JSON.parse(ev.data)); ws.close(); };
-             setTimeout(() => resolve(null), 5000);
-           })"""
-    )
-    if sent is not None:  # the socket may be refused for a second tab of the session: nothing to check
-        assert sent["type"] == "error" and "label_scale" in sent["detail"]
+    # a bad value is refused with a message naming the field (an error reply, never a 500)
+    from app.api.state import parse_overlays
+    from app.dynamics.validate import StateError
+
+    with pytest.raises(StateError, match="label_scale"):
+        parse_overlays({"overlays": {"label_scale": 40}})
+    assert parse_overlays({})["label_scale"] == 1.0
 
 
 # ------------------------------------------------------------------------------------ sequences
