@@ -3,12 +3,14 @@
 //
 // Hooks for tests: article.exercise[data-exercise][data-state="open|wrong|solved|revealed"];
 // inputs [data-field="<key>"][data-i="<k>"]; unit selects [data-unit="<key>"]; choices
-// input[data-option="<id>"]; ordering li[data-item="<id>"] with .up/.down buttons.
+// input[data-option="<id>"]; ordering li[data-item="<id>"] with .up/.down buttons; formulas (kind
+// "symbolic") in symbolic_input.js (input.sym-input[data-field], .sym-preview).
 
 import { api } from "/static/js/api.js";
 import { texSpan } from "/static/js/math.js";
 import { el } from "/static/js/modes/shared/dom.js";
 import { getRecord, putRecord } from "./progress.js";
+import { symbolicRow } from "./symbolic_input.js";
 
 export function typeset(root) {
   if (window.renderMathInElement) {
@@ -105,6 +107,10 @@ function readAnswer(card, view) {
     return { order: [...card.querySelectorAll("li[data-item]")].map((li) => li.dataset.item) };
   }
   const out = {};
+  if (view.kind === "symbolic") {
+    for (const f of view.fields) out[f.key] = { value: card.querySelector(`input[data-field="${CSS.escape(f.key)}"]`).value };
+    return out;
+  }
   for (const f of view.fields) {
     const inputs = [...card.querySelectorAll(`input[data-field="${CSS.escape(f.key)}"]`)];
     const unit = card.querySelector(`select[data-unit="${CSS.escape(f.key)}"]`).value;
@@ -142,7 +148,8 @@ function restoreAnswer(card, view, answer) {
       inp.value = flat[k] ?? "";
     });
     const sel = card.querySelector(`select[data-unit="${CSS.escape(f.key)}"]`);
-    if (a.unit && [...sel.options].some((o) => o.value === a.unit)) sel.value = a.unit;
+    if (sel && a.unit && [...sel.options].some((o) => o.value === a.unit)) sel.value = a.unit;
+    card.querySelector(`.field-row[data-key="${CSS.escape(f.key)}"]`)?.refreshPreview?.();
   }
 }
 
@@ -158,7 +165,10 @@ function showResult(card, view, res, ui) {
     row.classList.toggle("wrong", Boolean(r && !r.correct));
     row.classList.toggle("right", Boolean(r && r.correct));
     // one field: its message is already the feedback line; several: say which one is off and how
-    row.querySelector(".field-msg").textContent = r && !r.correct && view.fields.length > 1 ? r.message : "";
+    const msg = r && !r.correct && view.fields.length > 1 ? r.message : "";
+    // formula feedback carries TeX (made by the server, no student text): rendered by typeset() below
+    if (view.kind === "symbolic") row.querySelector(".field-msg").innerHTML = msg;
+    else row.querySelector(".field-msg").textContent = msg;
   }
   const hints = card.querySelector(".hints");
   hints.innerHTML = "";
@@ -222,6 +232,7 @@ export function renderExercise(view, ctx) {
   const form = el("form", { class: "answer", novalidate: true });
   if (view.kind === "choice") form.append(choiceList(view, ui));
   else if (view.kind === "ordering") form.append(orderList(view, ui));
+  else if (view.kind === "symbolic") for (const f of view.fields) form.append(symbolicRow(f, ui, lang));
   else for (const f of view.fields) form.append(fieldRow(f, ui));
   const checkBtn = el("button", { type: "submit", class: "btn primary check", text: ui["ex.check"] });
   const giveUp = el("button", { type: "button", class: "btn ghost give-up", text: ui["ex.give_up"] });

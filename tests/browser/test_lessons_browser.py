@@ -10,6 +10,7 @@ import re
 from pathlib import Path
 
 import pytest
+from playwright.sync_api import expect
 
 pytestmark = pytest.mark.browser
 
@@ -204,4 +205,61 @@ def test_3d_widgets_rotate_and_show_the_inertia_ellipsoid(base_url, context):
         "e => getComputedStyle(e).getPropertyValue('--part').trim()"
     )
     assert swatch == parts["coriolis"], swatch
+    assert not errors, errors
+
+
+def test_symbolic_answer_with_live_preview(base_url, context):
+    """A formula answer: the preview renders what the server's parser reads (KaTeX) and names what it
+    cannot read; a wrong formula gets per-term feedback, the right one (typed in Unicode) is solved."""
+    from app.lessons import content, exercises
+
+    ARTIFACTS.mkdir(exist_ok=True)
+    _stub_lab(context)
+    page = context.new_page()
+    page.set_viewport_size({"width": 1280, "height": 900})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(f"{base_url}/lessons/lagrange?lang=en", wait_until="domcontentloaded")
+    ready = page.locator("#exercise-list[aria-busy=false] #ex-gravity-formula")
+    expect(ready).to_be_visible(timeout=20000)  # locator waits: the page's CSP forbids eval
+    seed = page.locator("#seed-value").inner_text()
+    inst = exercises.make_instance(content.get_lesson("lagrange").exercise("gravity-formula"), seed)
+    k = inst.vars["k"].value
+    right = {1: "g (m1 a1/2 + m2 a1) cos θ₁ + m2 g a2/2 cos(θ₁+θ₂)", 2: "½·m2 g a2 c12"}[k].replace(
+        "½·", "1/2 "
+    )
+    card = page.locator("#ex-gravity-formula")
+    card.scroll_into_view_if_needed()
+    assert card.get_attribute("data-kind") == "symbolic"
+    box = card.locator("input.sym-input[data-field=answer]")
+    preview = card.locator(".sym-preview[data-field=answer]")
+
+    box.fill("9^9^9")
+    expect(preview).to_have_attribute("data-state", "error")
+    assert "Exponents" in preview.locator(".sym-error").inner_text()
+
+    box.fill("m2 g a2 sin(θ1+θ2)/2")  # g_k as e_pot: sin instead of cos
+    expect(preview).to_have_attribute("data-state", "ok")
+    assert preview.locator(".katex").count() == 1
+    assert "θ" in preview.locator(".sym-tex").inner_text()
+    card.locator("button.check").click()
+    expect(card).to_have_attribute("data-state", "wrong")
+    feedback = card.locator(".feedback").inner_text()
+    assert "sin" in feedback or "e_pot" in feedback or "lacks" in feedback, feedback
+    assert card.locator(".feedback .katex").count() >= 1 or "e_pot" in feedback
+    card.screenshot(path=str(ARTIFACTS / "lessons-symbolic-wrong.png"))
+
+    box.fill(right)
+    expect(preview).to_have_attribute("data-state", "ok")
+    card.locator("button.check").click()
+    expect(card).to_have_attribute("data-state", "solved")
+    assert card.locator(".solution .katex").count() > 0, "the reference formula is shown with the solution"
+    card.locator(".sym-help summary").click()
+    assert "θ̇1" in card.locator(".sym-help").inner_text()
+    card.screenshot(path=str(ARTIFACTS / "lessons-symbolic-right.png"))
+
+    page.reload()  # the answer and its preview come back
+    expect(ready).to_be_visible(timeout=20000)
+    expect(preview).to_have_attribute("data-state", "ok")
+    assert page.locator("#ex-gravity-formula").get_attribute("data-state") == "solved"
     assert not errors, errors
