@@ -154,6 +154,25 @@ function splitLines(lhs, rhs) {
   return rows.flatMap((r, i) => r.map((entry, j) => `${sym}_{${square ? `${i + 1}${j + 1}` : i + 1}} = ${entry.trim()}`));
 }
 
+/** The server's refusals (app/dynamics/lagrange.py check_supported) in German; anything else as sent. */
+const REFUSAL_DE = [
+  [/^robot '(.*)' is a (\w+) robot; the symbolic Lagrange derivation needs a standard-DH table/,
+    (m) => `Roboter „${m[1]}“ ist ein ${m[2]}-Roboter; die symbolische Herleitung nach Lagrange braucht eine Standard-DH-Tabelle (hier Newton–Euler oder die Zerlegung mit pinocchio verwenden)`],
+  [/^robot '(.*)' has (\d+) joints; the symbolic Lagrange derivation is limited to (\d+) joints/,
+    (m) => `Roboter „${m[1]}“ hat ${m[2]} Gelenke; die symbolische Herleitung nach Lagrange ist auf ${m[3]} Gelenke beschränkt (ihre Ausdrücke wachsen wie O(n⁴)); hier Newton–Euler verwenden`],
+  [/^joint (\d+) of '(.*)' does not move along (\S+) \(not DH\)$/,
+    (m) => `Gelenk ${m[1]} von „${m[2]}“ bewegt sich nicht entlang ${m[3]} (kein DH)`],
+];
+
+function refusalText(detail) {
+  if (getLang() !== "de" || typeof detail !== "string") return detail;
+  for (const [re, fn] of REFUSAL_DE) {
+    const m = detail.match(re);
+    if (m) return fn(m);
+  }
+  return detail;
+}
+
 function forDisplay(src) {
   if (!src.includes("\\begin{matrix}")) return src;
   let out = src.replace(/\\frac\{/g, "\\dfrac{").replace(/\\\\(?!\[)/g, "\\\\[0.8em]");
@@ -306,7 +325,7 @@ class LagrangeMode {
     box.replaceChildren(
       el("div", { class: "lg-refusal-body" },
         el("h3", { text: t("lg.refused.title") }),
-        el("p", { class: "lg-server", dataset: { lgServer: "" }, text: t("lg.refused.server", { detail: this.refusal }) }),
+        el("p", { class: "lg-server", dataset: { lgServer: "" }, text: t("lg.refused.server", { detail: refusalText(this.refusal) }) }),
         this.robot.source === "urdf" ? el("p", { text: t("lg.refused.urdf") }) : null,
         el("p", { class: "lg-why", text: `${t("lg.refused.why", { n })} ${counts} ${t("lg.refused.closed")}` }),
         el("p", {}, t("lg.refused.use"), " ", el("a", { href: this.compareHref(), target: "_blank", rel: "noopener", text: t("lg.compare") }))),
