@@ -59,7 +59,8 @@ class RobotRegistry:
             if robot is not None:
                 return robot
             if robot_id in catalog.BY_ID:
-                return self._keep(catalog.catalog_robot(robot_id))
+                proxies = self.store.dir / "packages" / robot_id
+                return self._keep(catalog.catalog_robot(robot_id, str(proxies)))
             definition = self.store.get(robot_id) if robot_id.startswith("user-") else None
             if definition is None:
                 with self._lock:
@@ -134,12 +135,10 @@ class RobotRegistry:
         if definition["kind"] == "dh":
             robot = robot_from_dh(dict(definition["dh"]), robot_id=rid)
         else:
-            dirs = [str(example_robot_data_share())]
-            xml, warnings, proxies = definition["urdf"], [], {}
-            if definition["files"]:
-                tree = self.store.tree(rid, definition["files"])
-                xml, warnings, proxies = package.prepared_urdf(definition, str(tree))
-                dirs.insert(0, str(tree))
+            share = str(example_robot_data_share())
+            tree = str(self.store.tree(rid, definition["files"]))
+            xml, warnings, proxies = package.prepared_urdf(definition, tree, [share])
+            dirs = [tree, share]
             robot = robot_from_urdf(
                 rid, xml=xml, package_dirs=dirs, tip=definition["tip"], lock_joints=definition["locked"]
             )

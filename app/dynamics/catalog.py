@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .chain import Robot
+from .package import prepared_urdf, restore_mesh_paths
 from .urdf import example_robot_data_share, robot_from_urdf
 
 PREFIX = "erd-"
@@ -61,17 +62,26 @@ def catalog_list() -> list[dict]:
     ]
 
 
-def catalog_robot(robot_id: str) -> Robot:
-    """Load a catalog robot (raises KeyError for an id that is not in the catalog)."""
+def catalog_robot(robot_id: str, proxy_dir: str | None = None) -> Robot:
+    """Load a catalog robot (raises KeyError for an id that is not in the catalog). With ``proxy_dir``
+    pinocchio reads one-triangle proxies instead of the meshes (:func:`.package.prepared_urdf`; the app
+    draws the real ones), so loading holds the GIL for milliseconds instead of a second."""
     e = BY_ID[robot_id]
     share = example_robot_data_share()
+    path = share / "example-robot-data" / "robots" / e.urdf
+    xml, proxies = None, {}
+    if proxy_dir is not None:
+        definition = {"urdf": path.read_text(encoding="utf-8"), "urdf_path": path.name, "files": {}}
+        xml, _, proxies = prepared_urdf(definition, proxy_dir, [str(share)])
     robot = robot_from_urdf(
         e.id,
-        path=share / "example-robot-data" / "robots" / e.urdf,
+        xml=xml,
+        path=None if xml is not None else path,
         name=e.name,
         tip=e.tip,
-        package_dirs=[str(share)],
+        package_dirs=[str(share), *([proxy_dir] if proxy_dir else [])],
         description={"en": f"{e.maker} {e.name}: example-robot-data's {e.urdf.rsplit('/', 1)[-1]}".strip()},
     )
+    restore_mesh_paths(robot.visual_model, proxies)
     robot.meta["catalog"] = True
     return robot

@@ -29,11 +29,12 @@ import posixpath
 import stat
 import struct
 import zipfile
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 from .chain import ModelError
-from .urdf_tree import parse_urdf
+from .urdf_tree import parse_urdf, resolve_mesh
 
 #: bytes: the uploaded archive (or all files of a folder upload) together
 MAX_ARCHIVE_BYTES = 50_000_000
@@ -334,7 +335,9 @@ _PROXY_STL = b"robodyn proxy".ljust(80) + struct.pack(
 PROXY_DIR = ".robodyn-proxy"
 
 
-def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str], dict[str, str]]:
+def prepared_urdf(
+    definition: dict, tree: str, app_dirs: Sequence[str] = ()
+) -> tuple[str, list[str], dict[str, str]]:
     """The URDF text of a stored definition for pinocchio, the warnings, and proxy path → mesh path.
 
     Each visual mesh that resolves in the upload is read here (with trimesh: its triangles counted, an
@@ -343,19 +346,25 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str], dict[str
     loader holds the GIL for seconds on a large mesh. :func:`restore_mesh_paths` puts the real paths
     back into pinocchio's geometry objects. A visual whose mesh is not in the upload or cannot be read is
     removed ("drawn without it"); above :data:`MAX_TRIANGLES` (every reference counted) the largest
-    meshes are removed until the robot is within the budget. The dynamics never depend on a mesh."""
+    meshes are removed until the robot is within the budget. The dynamics never depend on a mesh.
+    References to the app's own meshes (``package://example-robot-data/…``, resolved in ``app_dirs``)
+    get proxies too, uncounted (trusted files)."""
     import xml.etree.ElementTree as StdET
 
     root = parse_urdf(definition["urdf"])
     paths = set(definition["files"])
     warnings, missing, unreadable = [], [], []
     visuals = []  # (link, element, file path) of every visual drawn from an upload mesh
+    app_meshes = []  # (element, file path) of every visual drawn from one of the app's own meshes
     for link in root.iter("link"):
         for tag in ("visual", "collision"):
             for el in list(link.findall(tag)):
                 for mesh in el.iter("mesh"):
                     ref = mesh.get("filename", "")
                     if is_app_ref(ref):
+                        found = resolve_mesh(ref, app_dirs) if tag == "visual" else None
+                        if found is not None:
+                            app_meshes.append((el, str(found)))
                         continue
                     hit = resolve_ref(ref, definition["urdf_path"], paths)
                     if hit is None:
@@ -390,6 +399,15 @@ def prepared_urdf(definition: dict, tree: str) -> tuple[str, list[str], dict[str
                 link.remove(el)
             continue
         proxy = Path(tree) / PROXY_DIR / (str(PurePosixPath(path).relative_to(tree)) + ".stl")
+        if not proxy.is_file():
+            proxy.parent.mkdir(parents=True, exist_ok=True)
+            proxy.write_bytes(_PROXY_STL)
+        proxies[str(proxy)] = path
+        for mesh in el.iter("mesh"):
+            mesh.set("filename", str(proxy))
+    for el, path in app_meshes:
+        name = hashlib.sha256(path.encode()).hexdigest()[:16] + ".stl"
+        proxy = Path(tree) / PROXY_DIR / "app" / name
         if not proxy.is_file():
             proxy.parent.mkdir(parents=True, exist_ok=True)
             proxy.write_bytes(_PROXY_STL)
