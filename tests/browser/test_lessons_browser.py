@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -33,8 +34,18 @@ def _stub_lab(context):
     )
 
 
+def _wait_js(page, expr: str, timeout: float = 20000):
+    """Poll a JS expression from Python (``page.wait_for_function`` evaluates its string with eval,
+    which the pages' Content-Security-Policy forbids; ``page.evaluate`` goes through the debugger)."""
+    deadline = time.monotonic() + timeout / 1000
+    while not page.evaluate(expr):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {expr}")
+        page.wait_for_timeout(50)
+
+
 def _ready(page):
-    page.wait_for_function("window.__lessons && window.__lessons.ready === true", timeout=20000)
+    _wait_js(page, "window.__lessons && window.__lessons.ready === true")
 
 
 def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
@@ -68,7 +79,7 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
     card.scroll_into_view_if_needed()
     card.locator("input[data-field=answer]").fill(f"{ref + 3:.4f}")
     card.locator("button.check").click()
-    page.wait_for_function("document.querySelector('#ex-gravity-torque').dataset.state === 'wrong'")
+    _wait_js(page, "document.querySelector('#ex-gravity-torque').dataset.state === 'wrong'")
     assert card.locator(".feedback").get_attribute("data-status") == "wrong"
     assert card.locator(".hints li").count() == 1
     assert card.locator(".solution").is_hidden()
@@ -77,7 +88,7 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
     card.locator("input[data-field=answer]").fill(f"{ref * 1000:.1f}")  # right, in N·mm
     card.locator("select[data-unit=answer]").select_option("N·mm")
     card.locator("button.check").click()
-    page.wait_for_function("document.querySelector('#ex-gravity-torque').dataset.state === 'solved'")
+    _wait_js(page, "document.querySelector('#ex-gravity-torque').dataset.state === 'solved'")
     assert card.locator(".feedback").get_attribute("data-status") == "correct"
     assert card.locator(".solution").is_visible() and card.locator(".solution .katex").count() > 0
     card.screenshot(path=str(ARTIFACTS / "lessons-3-right.png"))
@@ -86,9 +97,7 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
     page.reload()
     _ready(page)
     card = page.locator("#ex-gravity-torque")
-    page.wait_for_function(
-        "document.querySelector('#ex-gravity-torque .feedback').dataset.status === 'correct'"
-    )
+    _wait_js(page, "document.querySelector('#ex-gravity-torque .feedback').dataset.status === 'correct'")
     assert card.get_attribute("data-state") == "solved"
     assert card.locator("select[data-unit=answer]").input_value() == "N·mm"
     assert page.locator("#seed-value").inner_text() == seed
@@ -108,7 +117,7 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
     _ready(page)
     assert page.locator("#ex-gravity-torque").get_attribute("data-state") == "open"
     page.set_input_files("#progress-import", str(saved))
-    page.wait_for_function("document.querySelector('#ex-gravity-torque')?.dataset.state === 'solved'")
+    _wait_js(page, "document.querySelector('#ex-gravity-torque')?.dataset.state === 'solved'")
     assert page.locator("#seed-value").inner_text() == seed
 
     # the lesson list shows it too
@@ -137,7 +146,7 @@ def test_newton_euler_solution_opens_the_stepper_where_the_answer_differs(base_u
         card.locator("input[data-field='forward.vd_c.1']").nth(k).fill("0")
     page.on("dialog", lambda d: d.accept())
     card.locator("button.check").click()
-    page.wait_for_function("document.querySelector('#ex-slide-vd1').dataset.state === 'wrong'")
+    _wait_js(page, "document.querySelector('#ex-slide-vd1').dataset.state === 'wrong'")
     card.locator("button.give-up").click()
     page.wait_for_selector("#ex-slide-vd1 a.stepper-link")
     href = card.locator("a.stepper-link").get_attribute("href")
@@ -160,9 +169,7 @@ def test_3d_widgets_rotate_and_show_the_inertia_ellipsoid(base_url, context):
     page.goto(f"{base_url}/lessons/inertia?lang=en", wait_until="domcontentloaded")
     _ready(page)
     cub = page.locator(".widget[data-widget=cuboid]")
-    page.wait_for_function(
-        "document.querySelector('.widget[data-widget=cuboid] [data-vector=ellipsoid]') !== null"
-    )
+    _wait_js(page, "document.querySelector('.widget[data-widget=cuboid] [data-vector=ellipsoid]') !== null")
     semi = json.loads(cub.locator("[data-vector=ellipsoid]").get_attribute("data-value"))
     assert semi == pytest.approx([1.9365, 1.2910, 0.6455], abs=1e-3)  # √(5/12)·(h, l, w)
     svg = cub.locator("svg.view3d")
