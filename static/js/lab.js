@@ -239,6 +239,10 @@ async function showLink(link, { push = true } = {}) {
   const url = new URL(link, location.origin);
   const id = decodeURIComponent(url.pathname.replace(/^\/lab\//, "").replace(/\/$/, ""));
   if (id !== lab.robotId) {
+    if (!push) {
+      location.reload(); // a history entry of another robot (its id changed): load it as it is
+      return;
+    }
     const params = new URLSearchParams(url.search);
     params.set("lang", getLang());
     location.assign(`${url.pathname}?${params}`);
@@ -385,6 +389,7 @@ function bindCopyLink() {
 
 // ---- history, lecture sequences, presentation (js/lab/sequence-ui.js, js/lab/present.js) ---------------
 function bindSequences() {
+  if (lab.url.embed === "1") return; // the lessons' 3D view: no sequences, no presentation, no history
   lab.sequence = new SequencePanel($("#sequence"), {
     link: () => lab.modes.api.link(),
     show: (link) => showLink(link),
