@@ -260,6 +260,16 @@ def test_hostile_input_gets_a_clear_message_fast(text, needle):
     assert "<script>" not in r["message"]
 
 
+def test_student_text_in_messages_is_escaped():
+    inst = _inst("lagrange", "mass-matrix-formula", entry="12")
+    r = _check(inst, "<img src=x onerror=alert(1)>")
+    assert r["status"] == "invalid" and "<img" not in r["message"] and "&lt;" in r["message"]
+    num = _inst("two-link-example", "tau2")
+    key = num.fields[0].key
+    r = exercises.check(num, {key: {"value": "<b>1</b>"}}, attempts=1, give_up=False, lang="en")
+    assert r["status"] == "invalid" and "<b>" not in r["message"]
+
+
 def test_the_largest_allowed_answer_is_still_checked_quickly():
     inst = _inst("two-link-example", "tau-formula", joint=1)
     big = "(a1+a2+m1+m2+g+c2)^4 - (a1+m1+a2+m2+c2+g)^4 + " + symbolic.plain(inst.fields[0].reference)
@@ -289,6 +299,8 @@ def test_preview_endpoint_returns_the_parsers_latex():
         assert r"\ddot{\theta}_{1}" in latex and "m_{2}" in latex and r"\frac" in latex
         r = c.post("/api/lessons/symbolic/preview", json={"text": "9^9^9", "symbols": ["a1"], "lang": "de"})
         assert r.status_code == 422 and "Exponenten" in r.json()["detail"]
+        r = c.post("/api/lessons/symbolic/preview", json={"text": "a1 <b>", "symbols": ["a1"]})
+        assert r.status_code == 422 and "“<”" in r.json()["detail"], "plain text: the page escapes it"
         r = c.post("/api/lessons/symbolic/preview", json={"text": "x", "symbols": ["os.system"]})
         assert r.status_code == 422
         r = c.post("/api/lessons/symbolic/preview", json={"text": "a" * 5000, "symbols": ["a1"]})

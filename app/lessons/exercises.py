@@ -222,7 +222,9 @@ def check(inst: Instance, answer: Mapping, *, attempts: int, give_up: bool, lang
             correct, message = _check_fields(inst, answer, lang, result)
     except AnswerError as exc:
         if not give_up:
-            result.update(status="invalid", message=ui.t(exc.key, lang, **exc.params))
+            # the page shows the message as HTML: the student's own text in it is escaped
+            params = {k: _esc(str(v)) for k, v in exc.params.items()}
+            result.update(status="invalid", message=ui.t(exc.key, lang, **params))
             return result
         correct, message = False, ""
     result["correct"] = correct

@@ -232,7 +232,7 @@ export function renderExercise(view, ctx) {
   const form = el("form", { class: "answer", novalidate: true });
   if (view.kind === "choice") form.append(choiceList(view, ui));
   else if (view.kind === "ordering") form.append(orderList(view, ui));
-  else if (view.kind === "symbolic") for (const f of view.fields) form.append(symbolicRow(f, ui, lang));
+  else if (view.kind === "symbolic") view.fields.forEach((f, k) => form.append(symbolicRow(f, ui, lang, k === 0)));
   else for (const f of view.fields) form.append(fieldRow(f, ui));
   const checkBtn = el("button", { type: "submit", class: "btn primary check", text: ui["ex.check"] });
   const giveUp = el("button", { type: "button", class: "btn ghost give-up", text: ui["ex.give_up"] });

@@ -31,8 +31,9 @@ function helpBox(f, ui) {
   );
 }
 
-/** The row of one symbolic field (same outer hooks as the numeric rows: .field-row[data-key]). */
-export function symbolicRow(f, ui, lang) {
+/** The row of one symbolic field (same outer hooks as the numeric rows: .field-row[data-key]);
+ * `withHelp`: show the grammar box below it (once per exercise). */
+export function symbolicRow(f, ui, lang, withHelp = true) {
   const row = el("div", { class: "field-row sym-row", "data-key": f.key });
   const label = el("span", { class: "field-label" });
   tex(label, `${f.label} =`, { fallback: f.key });
@@ -57,7 +58,8 @@ export function symbolicRow(f, ui, lang) {
     texOut,
     errOut,
   );
-  row.append(label, input, el("span", { class: "field-msg", "aria-live": "polite" }), preview, helpBox(f, ui));
+  row.append(label, input, el("span", { class: "field-msg", "aria-live": "polite" }), preview);
+  if (withHelp) row.append(helpBox(f, ui));
 
   const names = (f.symbols || []).map((s) => s.name);
   let seq = 0;
@@ -81,8 +83,7 @@ export function symbolicRow(f, ui, lang) {
     } catch (exc) {
       if (mine !== seq) return;
       texOut.textContent = "";
-      // the server's message (HTML-escaped there): shown as text, never as markup
-      errOut.textContent = (exc.message || "").replace(/&lt;/g, "<").replace(/&gt;/g, ">").replace(/&quot;/g, '"').replace(/&amp;/g, "&");
+      errOut.textContent = exc.message || ""; // the server's message, shown as text, never as markup
       preview.dataset.state = "error";
     }
   };

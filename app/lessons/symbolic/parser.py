@@ -127,9 +127,9 @@ def tokenize(text: str) -> list[tuple[str, str, int]]:
 
 
 def _show(s: str) -> str:
-    """A fragment of the student's text, safe to put into an HTML message."""
-    s = s[:20]
-    return s.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace('"', "&quot;")
+    """A fragment of the student's text for a message (plain text: whoever puts it into HTML escapes it,
+    as :func:`app.lessons.exercises.check` does)."""
+    return s[:20]
 
 
 def _multinomial(t: int, e: int) -> int:
