@@ -330,3 +330,15 @@ def test_the_catalog_lists_example_robot_data_arms_loaded_on_first_use(tmp_path)
         assert r.status_code == 200 and r.json()["dof"] == 6 and r.json()["name"] == "UR3"
         assert c.post("/api/sessions", json={"robot": "erd-xarm7"}).status_code == 201
         assert c.get("/api/robots/erd-nothing").status_code == 404
+
+
+def test_the_3d_view_frames_an_uploaded_robot_whose_joints_lie_in_a_horizontal_plane(tmp_path, files):
+    """The upload's joint origins all lie at z = 0 (j2 turns about its own origin): the camera's iso
+    preset must still be finite (it was NaN: the plane's normal is the up direction)."""
+    from app.viewer import camera
+
+    with app_client(tmp_path) as c:
+        robot = c.app.state.registry.get(post_zip(c, zipped(files)).json()["id"])
+    for preset in camera.PRESETS:
+        view = camera.view_for(robot, preset)
+        assert all(np.all(np.isfinite(v)) for v in view.values()), (preset, view)

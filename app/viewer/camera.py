@@ -69,7 +69,9 @@ def _compute_axes(robot: Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray | No
         if normal @ np.array([0.3, -1.0, 0.6]) < 0:
             normal = -normal
         front = normal - (normal @ up) * up
-    else:
+        if np.linalg.norm(front) < 1e-6:  # a horizontal plane has no side to be seen from: as 3-D
+            normal = None
+    if normal is None:
         front = np.array([1.0, 0.0, 0.0]) if abs(up[0]) < 0.9 else np.array([0.0, 0.0, 1.0])
         front = front - (front @ up) * up
     return up, front / np.linalg.norm(front), normal
