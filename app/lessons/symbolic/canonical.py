@@ -137,8 +137,8 @@ def difference(student: dict[Key, sp.Expr], reference: dict[Key, sp.Expr]) -> li
 def numerically_equal(
     a: sp.Expr, b: sp.Expr, symbols: Sequence[sp.Symbol], *, points: int = 4, seed: int = 1
 ) -> bool:
-    """a = b at ``points`` random points (angles in (−π, π), velocities in (−2, 2), parameters in
-    (0.5, 2)), to 1e-9 relative; the guard beside the exact comparison."""
+    """a = b at ``points`` random points (θ_i, θ̇_i, θ̈_i in (−2, 2), the positive parameters m_i, a_i, g
+    in (0.5, 2)), to 1e-9 relative, with 30 digits; the guard beside the exact comparison."""
     rng = random.Random(seed)
     for _ in range(points):
         vals = {}
