@@ -7,7 +7,7 @@ on its plain white background; a row counts as drawn when at least 3 of its pixe
 background by more than 24 in some channel. The drawn rows must span ≥ 50 % of the pane's height, in
 the default view as framed on load, for every built-in robot at 1920×1080 (German) and 1366×768
 (English). Software WebGL (SwiftShader) draws slowly, so each case waits until the viewer reported its
-camera and then ~2.5 s for the frame.
+camera and then until two screenshots 0.8 s apart agree.
 """
 
 from __future__ import annotations
@@ -66,6 +66,23 @@ def drawn_rows(img: np.ndarray) -> np.ndarray:
     return np.flatnonzero(diff.sum(axis=1) >= 3)
 
 
+def settled_frame(page, timeout: float = 30.0):
+    """(image, drawn rows, their span / height) once two screenshots 0.8 s apart agree (software WebGL
+    draws the meshes and the camera's move over several slow frames)."""
+    deadline = time.monotonic() + timeout
+    last = None
+    while True:
+        page.wait_for_timeout(800)
+        img = pane_pixels(page)
+        rows = drawn_rows(img)
+        span = (rows.max() - rows.min() + 1) / img.shape[0] if rows.size else 0.0
+        if rows.size and last is not None and abs(span - last) < 0.01:
+            return img, rows, span
+        if time.monotonic() > deadline:
+            return img, rows, span
+        last = span
+
+
 @pytest.mark.parametrize("size", list(SIZES))
 @pytest.mark.parametrize("robot_id", ROBOTS)
 def test_the_robot_fills_half_the_pane_height_in_its_default_view(viewer_context, shot, robot_id, size):
@@ -77,11 +94,8 @@ def test_the_robot_fills_half_the_pane_height_in_its_default_view(viewer_context
     view = wait_camera(page, sid)
     assert view["preset"] == "iso"
     page.add_style_tag(content=HIDE_OWN)
-    page.wait_for_timeout(2500)  # software WebGL: let it draw the framed view
-    img = pane_pixels(page)
-    rows = drawn_rows(img)
+    img, rows, span = settled_frame(page)
     assert rows.size, f"{robot_id}: nothing drawn"
-    span = (rows.max() - rows.min() + 1) / img.shape[0]
     path = shot(page, f"{robot_id}-{size}")
     assert span >= 0.5, f"{robot_id} at {size}: the robot spans {span:.0%} of the pane's height ({path})"
     # and it is not cut off: the pane's top and bottom rows are background

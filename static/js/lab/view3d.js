@@ -53,6 +53,11 @@ export function initView3d(host) {
   };
   button("view3d.fit", () => send({ camera: "fit" }), { title: "view3d.fit_title", name: "fit" });
   for (const p of PRESETS) button(`view3d.${p}`, () => setPreset(p), { name: p });
+  let legendOn = true;
+  const legendBtn = button("view3d.legend", () => {
+    legendOn = !legendOn;
+    relabel();
+  }, { name: "legend" });
   const scaleBtn = button("view3d.scale_part", () => setScale(scaleMode === "part" ? "common" : "part"), {
     title: "view3d.scale_title",
     name: "scale",
@@ -175,7 +180,8 @@ export function initView3d(host) {
     const common = scales?.parts?.total?.torque;
     if (rows.length && scaleMode === "common" && common) rows.push(scaleBar(common, lang));
     legend.replaceChildren(...rows);
-    legend.hidden = rows.length === 0;
+    legend.hidden = rows.length === 0 || !legendOn;
+    legendBtn.setAttribute("aria-pressed", String(legendOn));
     legend.dataset.scale = scaleMode;
   }
 
