@@ -23,6 +23,7 @@ from .helpers import numbers, open_lab, settled, slider
 pytestmark = pytest.mark.browser
 
 SIZES = [(1920, 1080), (1366, 768)]
+BUILTIN = ("lecture-2link", "pendulum", "planar-3r", "scara", "puma560", "stanford-arm", "ur5", "panda")
 
 STATE = """() => { const s = window.robodynLab.state;
   return {q: s.q, qd: s.qd, qdd: s.qdd, g: s.gravity_on, fr: s.friction_on, fN: s.fN, nN: s.nN,
@@ -124,7 +125,41 @@ def test_presentation_at_2x_shows_table_and_view_without_scrolling(
         page.wait_for_function("() => !document.documentElement.classList.contains('presenting')")
         page.wait_for_function("() => !('label_scale' in window.__robodyn.lastSent.overlays)")
         assert page.locator(".panel").is_visible()
+        # the columns of parts not drawn (tool load) are back outside the presentation
+        assert page.locator('td[data-part="tool"][data-joint="0"]').is_visible()
         assert errors == []
+    finally:
+        ctx.close()
+
+
+def test_presentation_at_2x_fits_every_builtin_robot(browser, base_url, api):
+    """Every built-in robot's table and 3D view fit 1366×768 at 2× in German (the longer labels)."""
+    ctx = browser.new_context(base_url=base_url, viewport={"width": 1366, "height": 768})
+    ctx.route(
+        "**/viser/**", lambda r: r.fulfill(status=200, content_type="text/html", body="<body>3D</body>")
+    )
+    page = ctx.new_page()
+    try:
+        status, robots = api("GET", "/api/robots")
+        robots = [r for r in robots if r["id"] in BUILTIN]
+        assert status == 200 and len(robots) == len(BUILTIN)
+        for r in robots:
+            open_lab(page, f"/lab/{r['id']}?lang=de")
+            page.wait_for_function("() => window.__robodynPresent")
+            page.evaluate("() => { window.__robodynPresent.scale(2); window.__robodynPresent.on(); }")
+            settled(page)
+            page.wait_for_timeout(150)
+            m = page.evaluate(
+                """() => { const r = (s) => document.querySelector(s).getBoundingClientRect();
+                  const t = r('#numbers .card-table'), v = r('.viewer-wrap');
+                  return {W: innerWidth, H: innerHeight, docW: document.documentElement.scrollWidth,
+                          docH: document.documentElement.scrollHeight, tb: t.bottom, tr: t.right,
+                          vw: v.width, vh: v.height}; }"""
+            )
+            assert m["docW"] <= m["W"] and m["docH"] <= m["H"], (r["id"], m)
+            assert m["tb"] <= m["H"] and m["tr"] <= m["W"], (r["id"], m)
+            assert m["vw"] >= 300 and m["vh"] >= 250, (r["id"], m)
+            page.evaluate("() => window.__robodynPresent.off()")
     finally:
         ctx.close()
 
