@@ -21,6 +21,7 @@ from . import access as access_mod
 from . import docs, routes_export, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
+from .routes_view import router as view_router
 from .security import Guard
 from .sessions import SessionManager
 from .settings import Settings
@@ -169,6 +170,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return JSONResponse({"detail": "internal error; the server log has the details"}, 500)
 
     app.include_router(docs.router)
+    app.include_router(view_router)
     app.include_router(routes_robots.router)
     app.include_router(routes_export.router)
     app.include_router(routes_sessions.router)

@@ -7,6 +7,7 @@ import { parseNumber } from "../format.js";
 import { KINDS } from "./controls.js";
 import { clamp, ranges } from "./state.js";
 import { buildExportHtml } from "./export_html.js";
+import { buildExportView } from "./export_view.js";
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -26,6 +27,7 @@ export function buildPanel(host) {
   relabelPartChecks();
   renderLegend();
   buildExportHtml(lab);
+  buildExportView(lab);
 }
 
 /** The texts of the panel that lab.html's data-i18n does not cover, after a language change. */

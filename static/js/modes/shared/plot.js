@@ -11,6 +11,7 @@
 
 import { el } from "./dom.js";
 import { fmt, int, localize } from "../../format.js";
+import { exportBar } from "./plot_export.js";
 
 const SCRIPT = "/static/vendor/uplot/uPlot.iife.min.js";
 const STYLE = "/static/vendor/uplot/uPlot.min.css";
@@ -109,8 +110,10 @@ function watchSize(node, fn) {
  * (targets). Samples older than the window (plus a margin) are dropped; time going back clears it.
  */
 export class TimePlot {
-  constructor(container, { series = [], unit = "", window: span = 10, title = "", minSpan = 0 } = {}) {
+  constructor(container, { series = [], unit = "", window: span = 10, title = "", minSpan = 0, name = "plot" } = {}) {
     this.window = span;
+    this.title = title;
+    this.name = name;
     this.minSpan = minSpan; // the smallest y span shown, in the plot's unit
     this.unit = unit;
     this.series = [];
@@ -120,7 +123,8 @@ export class TimePlot {
     this.draws = 0;
     this.chart = el("div", { class: "tplot-chart", role: "img", "aria-label": title, dataset: { points: "0", draws: "0" } });
     this.legend = new Legend();
-    container.replaceChildren(this.chart, this.legend.node);
+    this.exports = exportBar(() => this.exportData());
+    container.replaceChildren(this.chart, this.legend.node, this.exports);
     this.setSeries(series);
     this.ro = watchSize(this.chart, (w, h) => {
       if (this.u && w > 0 && h > 0 && (w !== this.u.width || h !== this.u.height)) this.u.setSize({ width: w, height: h });
@@ -234,6 +238,17 @@ export class TimePlot {
     return [end - this.window, end];
   }
 
+  /** What the export buttons save: the chart as drawn, every sample kept (CSV), labels with units. */
+  exportData() {
+    const d = this.data;
+    const cols = [d.map((x) => x.t), ...this.series.map((s) => d.map((x) => (Number.isFinite(x.v[s.key]) ? x.v[s.key] : null)))];
+    const unit = this.unit ? ` [${this.unit}]` : "";
+    return {
+      u: this.u, cols: this.arrays(), series: this.series, legend: this.legend, title: this.title, name: this.name,
+      xLabel: "t [s]", yLabel: this.unit, headers: ["t [s]", ...this.series.map((s) => `${s.label}${unit}`)], csvCols: cols,
+    };
+  }
+
   /** The samples in the visible window, as uPlot's columns [t, series…] (null where not finite). */
   arrays() {
     const [t0] = this.xRange();
@@ -317,7 +332,12 @@ export class LogPlot {
   constructor(container, { title = "" } = {}) {
     this.chart = el("div", { class: "tplot-chart cmp-chart", role: "img", "aria-label": title, dataset: { points: "0", draws: "0" } });
     this.legend = new Legend("cmp-legend");
-    container.replaceChildren(this.chart, this.legend.node);
+    this.title = title;
+    this.exports = exportBar(() => this.u && {
+      u: this.u, cols: this.cols, series: this.series, legend: this.legend, title: this.title, name: "opcounts",
+      xLabel: this.xLabel, yLabel: this.yLabel, headers: [this.xLabel || "n", ...this.series.map((s) => s.label)],
+    });
+    container.replaceChildren(this.chart, this.legend.node, this.exports);
     this.draws = 0;
     this.ro = watchSize(this.chart, (w, h) => {
       if (this.u && w > 0 && h > 0 && (w !== this.u.width || h !== this.u.height)) this.u.setSize({ width: w, height: h });
@@ -326,6 +346,8 @@ export class LogPlot {
 
   set({ series, xLabel = "", yLabel = "" }) {
     this.series = series;
+    this.xLabel = xLabel;
+    this.yLabel = yLabel;
     this.legend.set(series);
     const xs = [...new Set(series.flatMap((s) => s.points.map(([x]) => x)))].sort((a, b) => a - b);
     const cols = [xs, ...series.map((s) => {

@@ -48,9 +48,9 @@ export class SimPlots {
   /** Create the plots once their containers are in the page (uPlot measures them). */
   mount() {
     // the smallest y spans: a pose held still (or a flat energy) shows as a line, not as noise
-    this.q = new TimePlot(this.bodies.q, { series: this.qSeries(), unit: this.qUnit(), title: t("sim.plot.q"), minSpan: this.qSpan() });
-    this.tau = new TimePlot(this.bodies.tau, { series: this.tauSeries(), unit: this.tauUnit(), title: t("sim.plot.tau"), minSpan: 0.02 });
-    this.energy = new TimePlot(this.bodies.energy, { series: this.energySeries(), unit: "J", title: t("sim.plot.energy"), minSpan: 0.02 });
+    this.q = new TimePlot(this.bodies.q, { series: this.qSeries(), unit: this.qUnit(), title: t("sim.plot.q"), minSpan: this.qSpan(), name: "sim-angles" });
+    this.tau = new TimePlot(this.bodies.tau, { series: this.tauSeries(), unit: this.tauUnit(), title: t("sim.plot.tau"), minSpan: 0.02, name: "sim-torques" });
+    this.energy = new TimePlot(this.bodies.energy, { series: this.energySeries(), unit: "J", title: t("sim.plot.energy"), minSpan: 0.02, name: "sim-energies" });
   }
 
   destroy() {
