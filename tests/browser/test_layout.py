@@ -83,6 +83,8 @@ def test_stepper_inputs_fit_at_1366(laptop, step, shot):
     assert laptop.evaluate(OUTSIDE, [".ne-inputs", ".ne-in-table, .ne-in-table td, .ne-in-table th"]) == []
     assert laptop.evaluate(CLIPPED, ".ne-inputs, .ne-side-in") == []
     if step == "backward.n.2":
+        note = laptop.locator("[data-ne-slide-note]").inner_text()
+        assert "ⁱuᵢ₊₁" in note and "_{" not in note, note  # the slide note's indices as subscripts
         shot(laptop, "ne-inputs")
 
 

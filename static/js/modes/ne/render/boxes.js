@@ -52,17 +52,27 @@ export function renderExample(u, e, example, t) {
 }
 
 /** The equation's simplification against the slide and its slide note, if it has them. */
+const SUBS = { 0: "₀", 1: "₁", 2: "₂", 3: "₃", 4: "₄", 5: "₅", 6: "₆", 7: "₇", 8: "₈", 9: "₉", "+": "₊", "-": "₋", i: "ᵢ", "(": "₍", ")": "₎" };
+
+/** A note's plain-text indices as subscripts: "ⁱu_{i+1}" → "ⁱuᵢ₊₁" (the server writes TeX-like "_{…}"). */
+export function plainIndices(text) {
+  return String(text).replace(/_\{([^{}]*)\}|_([0-9i])/g, (m, group, one) => {
+    const body = group ?? one;
+    return [...body].every((c) => c in SUBS) ? [...body].map((c) => SUBS[c]).join("") : m;
+  });
+}
+
 export function renderNotes(u, e, t, lang) {
   if (e.simplification) {
     u.simp.replaceChildren(
       el("h4", { text: t("ne.simplification") }),
-      el("p", { text: e.simplification[lang] || e.simplification.en }),
+      el("p", { text: plainIndices(e.simplification[lang] || e.simplification.en) }),
       texEl("div", e.simplification.latex, { display: true, cls: "ne-simp-tex" }),
     );
   }
   u.simp.hidden = !e.simplification;
   if (e.slide_note) {
-    u.note.replaceChildren(el("h4", { text: t("ne.slide_note") }), el("p", { text: e.slide_note[lang] || e.slide_note.en }));
+    u.note.replaceChildren(el("h4", { text: t("ne.slide_note") }), el("p", { text: plainIndices(e.slide_note[lang] || e.slide_note.en) }));
   }
   u.note.hidden = !e.slide_note;
 }
