@@ -442,3 +442,36 @@ def test_every_part_of_a_busy_panda_state_is_its_own_visible_arc(server):
         assert max(abs(r["angle"]) for r in common["friction"]) < math.radians(5.0)  # why per part
     finally:
         scene.remove()
+
+
+def test_view_route_keeps_camera_and_scale_and_checks_input():
+    """/api/sessions/{sid}/view without a viewer connected: settings are kept for the viewer's connect,
+    bad input is a 4xx with a message, the session's token is needed."""
+    from fastapi.testclient import TestClient
+
+    from app.api import create_app
+    from app.api.settings import Settings
+
+    with TestClient(create_app(Settings(viewer=False))) as c:
+        s = c.post("/api/sessions", json={"robot": "lecture-2link"}).json()
+        url = f"/api/sessions/{s['session']}/view?token={s['token']}"
+        v = c.get(url).json()
+        assert v["preset"] == "iso" and v["scale"] == "part" and v["client"] is None
+        v = c.post(url, json={"camera": "top", "scale": "common"}).json()
+        assert v["preset"] == "top" and v["scale"] == "common"
+        v = c.post(url, json={"camera": "fit"}).json()
+        assert v["preset"] == "top"  # fit frames the current preset again
+        v = c.post(
+            url, json={"camera": {"position": [1, 1, 1], "look_at": [0, 0, 0], "up": [0, 0, 1]}}
+        ).json()
+        assert v["preset"] is None and v["camera"]["position"] == [1.0, 1.0, 1.0]
+        for body, msg in (
+            ({"camera": "diagonal"}, "unknown camera preset"),
+            ({"scale": "log"}, "scale must be one of"),
+            ({"camera": {"position": [1, 1], "look_at": [0, 0, 0]}}, "camera.position"),
+        ):
+            r = c.post(url, json=body)
+            assert r.status_code == 422 and msg in str(r.json()["detail"]), r.json()
+        assert c.post(url, json={"zoom": 2}).status_code == 422
+        assert c.get(f"/api/sessions/{s['session']}/view?token=wrong").status_code == 403
+        assert c.get("/api/sessions/nope/view").status_code == 404

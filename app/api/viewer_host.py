@@ -30,6 +30,7 @@ from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisco
 from fastapi.responses import HTMLResponse, JSONResponse
 from pydantic import BaseModel, ConfigDict
 
+from app.notation import PART_ORDER
 from app.viewer import camera as cam
 from app.viewer.scales import SCALE_MODES, scale_rows
 
@@ -156,6 +157,7 @@ def view_info(session) -> dict:
         "presets": list(cam.PRESETS),
         "client": None,
         "scales": None,
+        "drawn": None,
     }
     if out["preset"] is None and out["camera"] is None:
         out["preset"] = cam.DEFAULT_PRESET
@@ -166,7 +168,9 @@ def view_info(session) -> dict:
             out["client"] = None
     scene = session.scene
     if scene is not None and scene._arcs is not None:
-        out["scales"] = scale_rows(scene._arcs[1])
+        arcs = scene._arcs[1]
+        out["scales"] = scale_rows(arcs)
+        out["drawn"] = [p for k, p in enumerate(PART_ORDER) if arcs.visible[k]]  # the arcs shown now
     return out
 
 

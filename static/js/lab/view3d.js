@@ -110,8 +110,10 @@ export function initView3d(host) {
     send({ scale: mode });
   }
 
+  let drawn = null; // the parts whose arcs the viewer shows now (none while the stepper draws its arrows)
   function show(info) {
     scales = info.scales;
+    drawn = info.drawn ?? null;
     scaleMode = info.scale;
     const preset = info.preset;
     for (const b of bar.querySelectorAll("[data-view3d]")) {
@@ -162,7 +164,7 @@ export function initView3d(host) {
     scaleBtn.setAttribute("aria-pressed", String(scaleMode === "common"));
     const rows = [];
     const lang = getLang();
-    for (const part of host.parts()) {
+    for (const part of host.parts().filter((p) => drawn == null || drawn.includes(p))) {
       const N = host.notation.parts[part];
       if (!N) continue;
       const row = document.createElement("div");
