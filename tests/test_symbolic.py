@@ -439,3 +439,41 @@ def test_term_meaning_asks_each_term():
     assert asked == {"inertial", "coriolis", "gravity", "friction"}
     inst = exercises.make_instance(spec, "x")
     assert inst.vars["term"].value in exercises.public_view(inst, "en")["prompt"]
+
+
+def test_random_token_soup_only_ever_gives_a_message():
+    """A seeded fuzz of the grammar: any mix of its tokens is checked or refused with a message, never an
+    exception of another kind, and each answer takes well under a second."""
+    import random
+
+    inst = _inst("lagrange", "mass-matrix-formula", entry="12")
+    field = inst.fields[0]
+    toks = ["a1", "m2", "θ1", "c2", "s12", "dθ2", "qdd1", "g", "2", "0", "1e30", "9" * 20, "0,5", "(", ")"]
+    toks += [
+        "+",
+        "-",
+        "*",
+        "/",
+        "^",
+        "**",
+        "sin",
+        "cos",
+        "tan",
+        "sqrt",
+        "pi",
+        " ",
+        "^2",
+        "^-1",
+        "1/2",
+        "\ud800",
+    ]
+    rng = random.Random(7)
+    for _ in range(300):
+        text = "".join(rng.choice(toks) for _ in range(rng.randint(1, 25)))
+        t0 = time.perf_counter()
+        try:
+            symbolic.check_field(field, text, "de")
+            symbolic.preview(text, NAMES)
+        except AnswerError as exc:
+            assert exc.key.startswith(("sym.", "answer.")), exc.key
+        assert time.perf_counter() - t0 < 1.0, text

@@ -129,7 +129,13 @@ def tokenize(text: str) -> list[tuple[str, str, int]]:
 def _show(s: str) -> str:
     """A fragment of the student's text for a message (plain text: whoever puts it into HTML escapes it,
     as :func:`app.lessons.exercises.check` does)."""
-    return s[:20]
+    return "".join(c if c.isprintable() and not 0xD800 <= ord(c) <= 0xDFFF else "\ufffd" for c in s[:20])
+
+
+def _log10(r: sp.Rational) -> float:
+    """|log10 |r|| of a rational, from its digits (no float: r may be far beyond 1e308)."""
+    p, q = abs(int(r.p)), int(r.q)
+    return abs((len(str(p)) - len(str(q))) + math.log10(int(str(p)[:15]) / int(str(q)[:15]) + 1e-300))
 
 
 def _multinomial(t: int, e: int) -> int:
@@ -246,7 +252,7 @@ class _Parser:
         if abs(e) > MAX_EXPONENT or e.q > 2:
             raise AnswerError("sym.exponent", n=MAX_EXPONENT)
         b = base.expr
-        if b.is_Number and b != 0 and abs(math.log10(abs(float(b)))) * abs(float(e)) > MAX_LOG10:
+        if b.is_Rational and b != 0 and _log10(b) * abs(float(e)) > MAX_LOG10:
             raise AnswerError("sym.number_big")
         if b == 0 and e < 0:
             raise AnswerError("sym.division_by_zero")
