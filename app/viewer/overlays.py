@@ -35,7 +35,7 @@ Use: ``layout = OverlayLayout.from_robot(robot)`` once; per state, with pinocchi
 
 >>> import math
 >>> MAX_ANGLE == math.radians(270.0), SEGMENTS_PER_JOINT
-(True, 50)
+(True, 42)
 >>> (quat_z_to(np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])) + 0.0).round(4).tolist()  # wxyz
 [[1.0, 0.0, 0.0, 0.0], [0.7071, 0.0, 0.7071, 0.0]]
 >>> bases, direction, head = arrow_geometry(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.5]]), head_length=0.1)
@@ -57,11 +57,11 @@ from app.notation import DASHES, PART_ORDER, PARTS
 
 from .scales import QUARTER, Scales, part_scales
 
-ARC_SEGMENTS = 48  # segments per arc (or per prismatic arrow shaft): fine enough for the dash patterns
+ARC_SEGMENTS = 40  # segments per arc (shaft): shorter than a dash unit even on the longest arc
 SEGMENTS_PER_JOINT = ARC_SEGMENTS + 2  # + two saturation ticks
 MAX_ANGLE = math.radians(270.0)  # rad, the longest arc (saturated beyond)
 PRISMATIC_MAX = 2.5  # saturation length in units of ℓ_ref
-DASH_UNIT = 0.022  # one unit of the dash patterns (twice the arcs' thickness), in units of the size
+DASH_UNIT = 0.0275  # one unit of the dash patterns (2.5 × the arcs' thickness), in units of the size
 #: the saturated arrowheads are drawn this much larger than the normal ones (besides the two ticks)
 SATURATED_HEAD = 1.6
 

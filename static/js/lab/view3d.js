@@ -131,7 +131,7 @@ export function initView3d(host) {
     const line = document.createElementNS(SVG, "line");
     const width = part === "total" ? 4.5 : 3;
     Object.entries({ x1: 1, y1: 4, x2: 35, y2: 4, stroke: N.colour, "stroke-width": width }).forEach(([k, v]) => line.setAttribute(k, v));
-    if (N.dash && N.dash.length) line.setAttribute("stroke-dasharray", N.dash.map((x) => x * 2 * 3).join(" "));
+    if (N.dash && N.dash.length) line.setAttribute("stroke-dasharray", N.dash.map((x) => x * 2.5 * width).join(" "));
     svg.append(line);
     return svg;
   }
