@@ -98,9 +98,10 @@ def pct(values: list[float], p: float) -> float:
     return v[min(len(v) - 1, round(p / 100 * (len(v) - 1)))]
 
 
-async def headless_viewer(port: int, sid: str, stop: asyncio.Event) -> None:
-    """A viser client without a screen: connects to the session's viewer socket and drains it."""
-    url = f"ws://127.0.0.1:{port}/viser/s/{sid}"
+async def headless_viewer(port: int, viewer: str, stop: asyncio.Event) -> None:
+    """A viser client without a screen: connects to the session's viewer socket (``viewer``: the
+    session's viewer path, its token included) and drains it."""
+    url = f"ws://127.0.0.1:{port}{viewer.rstrip('/')}"
     async with websockets.connect(
         url, subprotocols=[f"viser-v{viser.__version__}"], max_size=None, compression=None
     ) as ws:
@@ -136,10 +137,10 @@ async def one_client(base: str, moves: int) -> list[float]:
         return lat
 
 
-async def python_student(port: int, sid: str, stop: asyncio.Event, joint: int, out: list[float]) -> None:
+async def python_student(port: int, ws_path: str, stop: asyncio.Event, joint: int, out: list[float]) -> None:
     """A student dragging a slider at 60 Hz, without a browser: sends states over the lab websocket
     and waits for each answer (the round trip is recorded)."""
-    url = f"ws://127.0.0.1:{port}/api/sessions/{sid}/ws"
+    url = f"ws://127.0.0.1:{port}{ws_path}"
     async with websockets.connect(url) as ws:
         k = 0
         q = [0.1, -0.5, 0.2, -2.0, 0.1, 1.6, 0.7]
@@ -171,14 +172,14 @@ async def python_student(port: int, sid: str, stop: asyncio.Event, joint: int, o
             await asyncio.sleep(max(0.0, 1 / 60 - (time.perf_counter() - t0)))
 
 
-def new_session(port: int) -> str:
+def new_session(port: int) -> dict:
     req = urllib.request.Request(
         f"http://127.0.0.1:{port}/api/sessions",
         method="POST",
         data=json.dumps({"robot": "panda"}).encode(),
         headers={"content-type": "application/json"},
     )
-    return json.loads(urllib.request.urlopen(req).read())["session"]
+    return json.loads(urllib.request.urlopen(req).read())  # session, token, viewer and ws paths
 
 
 async def many_clients(base: str, port: int, clients: int, moves: int) -> tuple[list[float], list[float]]:
@@ -188,9 +189,9 @@ async def many_clients(base: str, port: int, clients: int, moves: int) -> tuple[
     others: list[float] = []
     tasks = []
     for k in range(clients - 1):
-        sid = new_session(port)
-        tasks.append(asyncio.create_task(headless_viewer(port, sid, stop)))
-        tasks.append(asyncio.create_task(python_student(port, sid, stop, k % 7, others)))
+        info = new_session(port)
+        tasks.append(asyncio.create_task(headless_viewer(port, info["viewer"], stop)))
+        tasks.append(asyncio.create_task(python_student(port, info["ws"], stop, k % 7, others)))
     async with async_playwright() as p:
         browser = await p.chromium.launch(
             executable_path="/usr/bin/chromium", headless=True, args=CHROMIUM_ARGS
@@ -204,8 +205,8 @@ async def many_clients(base: str, port: int, clients: int, moves: int) -> tuple[
         await page.goto(f"{base}/lab/panda?{ALL_OVERLAYS}&lang=en")
         await page.wait_for_function("() => window.__robodyn && window.__robodyn.lastRender")
         await page.evaluate(SWITCHES_ON)
-        sid = await page.evaluate("() => window.__robodyn.session")
-        tasks.append(asyncio.create_task(headless_viewer(port, sid, stop)))
+        viewer = await page.evaluate("() => new URL(document.querySelector('#viewer').src).pathname")
+        tasks.append(asyncio.create_task(headless_viewer(port, viewer, stop)))
         await asyncio.sleep(4.0)  # all scenes built and attached, the others dragging
         others.clear()
         await page.evaluate(MOVE_JS, [1, 20])
