@@ -282,8 +282,9 @@ export class Presentation {
       ev.preventDefault();
       fn();
     };
-    if (key === "PageDown") act(() => this.host.sequence.next());
-    else if (key === "PageUp") act(() => this.host.sequence.prev());
+    const stepping = this.host.sequence.count > 0; // else PageUp/PageDown scroll as always
+    if (key === "PageDown" && stepping) act(() => this.host.sequence.next());
+    else if (key === "PageUp" && stepping) act(() => this.host.sequence.prev());
     else if (key === "p" || key === "P") act(() => this.toggle());
     else if (key === "?") act(() => this.toggleHelp());
     else if (key === "Escape" && !this.help.hidden) act(() => this.toggleHelp(false));
