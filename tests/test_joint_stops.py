@@ -38,7 +38,7 @@ def test_without_limits_the_run_leaves_them():
 
 
 def test_a_stop_books_the_kinetic_energy_it_takes():
-    """The balance e_kin + e_pot + lost − work stays flat across the stops (RK4, pendulum)."""
+    """The balance e_kin + e_pot + lost − work stays flat across the stops (RK4, planar 3R falling)."""
     robot = builtin_robot("planar-3r")
     sim = Simulation(robot, start(robot), None, dt=1e-3, limits="stop", friction=[0.0] * robot.dof)
     e0 = sim.energies().balance
@@ -48,7 +48,8 @@ def test_a_stop_books_the_kinetic_energy_it_takes():
         hits += int(sim.at_limit.any())
     e = sim.energies()
     scale = max(1.0, abs(e.kinetic) + abs(e.potential))
-    assert abs(e.balance - e0) < 0.05 * scale, (e.balance, e0)
+    assert abs(e.balance - e0) < 1e-6 * scale, (e.balance, e0)
+    assert hits > 0, "the run reached a stop"
     assert sim.limits == "stop"
 
 

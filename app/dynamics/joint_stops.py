@@ -1,8 +1,8 @@
 """What a simulation does at a joint's limits (the lab's switch): stop there, or wrap a revolute angle.
 
 * ``"stop"`` — an end stop: a joint that would pass ``lower``/``upper`` (rad or m) is set back onto the
-  limit and its velocity towards the outside is set to zero (an inelastic stop; the kinetic energy that
-  removes is booked as lost, like friction).
+  limit and its velocity towards the outside is set to zero (an inelastic stop; the energy this
+  takes is booked as lost by the simulation, like friction).
 * ``"wrap"`` — a revolute joint whose range spans a full turn (upper − lower ≥ 2π, or unlimited) is
   wrapped into [lower, lower + 2π) (the same pose: every quantity of the robot is 2π-periodic in it);
   any other joint stops as above.

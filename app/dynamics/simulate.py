@@ -26,8 +26,8 @@ method, torque source, gravity or friction of a run in place: the clock and the 
 Units: θ in rad (revolute) or m (prismatic), θ̇ in rad/s or m/s, τ in N·m or N, energies in J,
 time in s; gravity is the gravitational acceleration in the root frame (m/s²), friction the
 diagonal of R (N·m·s/rad or N·s/m). Joint limits: ``limits`` (:mod:`.joint_stops`) "off" (default:
-a free prismatic joint falls), "stop" (end stops; the kinetic energy a stop takes is booked in
-friction_loss) or "wrap" (full-turn revolute angles wrapped, other joints stop).
+a free prismatic joint falls), "stop" (end stops; the energy a stop takes, motion and overshoot, is
+booked in friction_loss) or "wrap" (full-turn revolute angles wrapped, other joints stop).
 """
 
 from __future__ import annotations
@@ -425,8 +425,10 @@ class Simulation:
             raise SimulationError(f"the state stopped being finite at t = {t:.6g} s; lower dt or the torques")
         r = self.robot
         stop = enforce(self._limits, r.lower, r.upper, self._revolute, q, qd)
-        if stop.changed_qd:  # an end stop took kinetic energy: book it as lost
-            loss += self.plant.kinetic_energy(stop.q, qd) - self.plant.kinetic_energy(stop.q, stop.qd)
+        if stop.at_limit.any():  # an end stop took energy (motion, overshoot): book it as lost
+            p = self.plant
+            before = p.kinetic_energy(q, qd) + p.potential_energy(q)
+            loss += before - p.kinetic_energy(stop.q, stop.qd) - p.potential_energy(stop.q)
         q, qd, self.at_limit = stop.q, stop.qd, stop.at_limit
         self._t, self._q, self._qd, self._loss, self._work = t, q, qd, loss, work
 

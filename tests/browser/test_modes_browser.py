@@ -449,11 +449,11 @@ def test_lagrange_refuses_large_robots_with_a_reason(page, api, shot):
     assert page.locator("[data-lg-math]").count() == 0
     shot(page, "panda")
 
-    # a DH robot with 4 joints: the server's "3 joints" message, in German too
+    # a DH robot with 4 joints: the server's "3 joints" reason, in German on the German page
     open_lab(page, "/lab/scara?mode=lagrange&lang=de")
     box.wait_for(state="visible", timeout=15_000)
     text = box.inner_text()
-    assert "3 joints" in text and "O(n⁴)" in text and "drei Gelenken" in text
+    assert "3 Gelenke" in text and "O(n⁴)" in text and "drei Gelenken" in text
     assert not page.js_errors
 
 
