@@ -111,3 +111,14 @@ def test_3d_view_as_png(viewer_context):
     pane = page.locator(".viewer-wrap").bounding_box()
     assert abs(img.shape[1] - pane["width"]) <= 1 and abs(img.shape[0] - pane["height"]) <= 1
     assert (img[..., :3].sum(axis=2) < 600).mean() > 0.002, "the robot is drawn (not a blank frame)"
+
+
+def test_compare_plot_exports(page):
+    page.goto("/compare?lang=en")
+    page.wait_for_selector(".cmp-chart[data-draws]:not([data-draws='0'])", timeout=30_000)
+    name, data = saved(page, '[data-plot-export="csv"]')
+    rows = list(csv.reader(io.StringIO(data.decode("utf-8"))))
+    assert name == "opcounts.csv" and len(rows) > 5 and len(rows[0]) >= 3
+    name, data = saved(page, '[data-plot-export="svg"]')
+    assert data.startswith(b"<svg") and b"<polyline" in data
+    assert not page.js_errors
