@@ -15,7 +15,7 @@ import { api } from "./api.js";
 import { tex } from "./math.js";
 import { loadNotation } from "./notation.js";
 import { el } from "./modes/shared/dom.js";
-import { int, sig } from "./format.js";
+import { fmt, int, sig } from "./format.js";
 import { LogPlot } from "./modes/shared/plot.js";
 
 const STRINGS = {
@@ -137,7 +137,7 @@ let plot = null;
 let notation = null;
 
 const ratio = (a, b) => (b > 0 ? a / b : NaN);
-const times = (r) => (r >= 10 ? Math.round(r).toString() : r.toFixed(1));
+const times = (r) => (r >= 10 ? Math.round(r).toString() : fmt(r, 1));
 const us = (s) => (Number.isFinite(s) ? sig(s * 1e6, 3) : "–");
 
 /** The equation of motion (8.1) from the notation table's parts, and the two methods' cards. */

@@ -9,6 +9,7 @@ import { initI18n, t, getLang, bindLangButtons, apply as applyI18n, translateDet
 import { jointString } from "./joints.js";
 import { loadNotation } from "./notation.js";
 import { defaultState, stateMessage } from "./lab/state.js";
+import { fmt } from "./format.js";
 import { LabUrl, parseState, WRITE_DELAY_MS } from "./url.js";
 import { createModes } from "./lab/modes.js";
 import { LabSocket } from "./lab/socket.js";
@@ -355,7 +356,7 @@ function renderTiming() {
   if (!lab.timing) return;
   const { server, rtt } = lab.timing;
   $("#timing").textContent = t("lab.timing", {
-    server: Number.isFinite(server) ? server.toFixed(1) : "–",
+    server: Number.isFinite(server) ? fmt(server, 1) : "–",
     rtt: rtt == null ? "–" : rtt.toFixed(0),
   });
 }

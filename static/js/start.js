@@ -19,7 +19,7 @@ import { jointIcon, jointString } from "./joints.js";
 import { loadNotation } from "./notation.js";
 import { followLang } from "./url.js";
 import { tex } from "./math.js";
-import { parseNumber } from "./format.js";
+import { fmt, parseNumber } from "./format.js";
 import { bindDhExtras, withDhExtras } from "./dh_form.js";
 
 const $ = (sel) => document.querySelector(sel);
@@ -362,7 +362,7 @@ function bindAddForm() {
     const file = ev.target.files?.[0];
     if (!file) return;
     $("#urdf-text").value = await file.text();
-    $("#urdf-file-info").textContent = t("add.urdf.loaded", { name: file.name, size: (file.size / 1024).toFixed(1) });
+    $("#urdf-file-info").textContent = t("add.urdf.loaded", { name: file.name, size: fmt(file.size / 1024, 1) });
   });
   $("#add-form").addEventListener("submit", async (ev) => {
     ev.preventDefault();
