@@ -140,6 +140,17 @@ export class LabUrl {
     for (const key of MODE_KEYS[this.mode] || []) if (p.has(key)) this.modeValues[key] = p.get(key);
   }
 
+  /** Whether `query` is the URL shown plus keys of the current mode it lacked (a mode writing its first
+   * step or settings after it started: part of the mode switch, not a state of its own). */
+  onlyAddsModeKeys(query) {
+    const now = new URLSearchParams(location.search);
+    const next = new URLSearchParams(query);
+    const own = MODE_KEYS[this.mode] || [];
+    for (const k of now.keys()) if (!next.has(k)) return false;
+    for (const [k, v] of next) if (now.has(k) ? now.get(k) !== v : !own.includes(k)) return false;
+    return true;
+  }
+
   /** The URL shown is a state worth going Back to: the next change opens a new history entry. */
   settle() {
     this.settled = true;
@@ -190,11 +201,13 @@ export class LabUrl {
    * settle(), else in place (replaceState). Returns whether the URL changed.
    */
   write(path, state, lang) {
-    const url = path + this.query(state, lang) + location.hash;
+    const query = this.query(state, lang);
+    const url = path + query + location.hash;
     if (url === location.pathname + location.search + location.hash) return false;
-    if (this.settled && this.embed !== "1") history.pushState({ robodyn: true }, "", url);
+    const adds = path === location.pathname && this.onlyAddsModeKeys(query);
+    if (this.settled && this.embed !== "1" && !adds) history.pushState({ robodyn: true }, "", url);
     else history.replaceState(history.state, "", url);
-    this.settled = false;
+    if (!adds) this.settled = false; // a mode's first keys leave the entry as settled as it was
     return true;
   }
 }

@@ -464,6 +464,8 @@ def test_back_returns_to_the_previous_state(page):
     page.wait_for_function("() => window.__robodynSequence")
     settled(page)
     first = page.evaluate("() => window.robodynLab.state.q")
+    page.wait_for_timeout(1200)  # longer than the settle time: loading alone adds no history entry
+    length = page.evaluate("() => history.length")
     s = slider(page, "q", 0)
     box = s.bounding_box()
     page.mouse.click(box["x"] + box["width"] * 0.8, box["y"] + box["height"] / 2)  # input + change (release)
@@ -474,6 +476,9 @@ def test_back_returns_to_the_previous_state(page):
     # a pause: the moved state is its own entry; then the mode switch is another
     page.locator('#mode-tabs [data-mode="ne"]').click()
     page.wait_for_function("() => new URLSearchParams(location.search).get('mode') === 'ne'")
+    page.wait_for_function("() => window.__robodynStepper && window.__robodynStepper.active")
+    page.wait_for_timeout(300)
+    assert page.evaluate("() => history.length") == length + 2  # the slider's release, the mode
     page.go_back()
     page.wait_for_function("() => window.robodynLab.mode === 'live'")
     assert page.evaluate("() => window.robodynLab.state.q") == moved
