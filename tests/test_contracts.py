@@ -132,6 +132,7 @@ def test_every_route_sends_its_declared_model(client, openapi):
     c("get", "/api/robots/catalog", 200)
     c("post", f"/api/robots/{user['id']}/dynamics", 200, json={"q": [0.1], "qd": [0.0], "qdd": [0.0]})
     c("post", "/api/robots/lecture-2link/lagrange", 200, json=STATE)
+    c("post", "/api/robots/lecture-2link/trajectory", 200, json={"q0": [0, 0], "q1": [1, 1], "duration": 1})
     c("get", "/api/opcounts?n_max=3", 200)
     session = c("post", "/api/sessions", 201, json={"robot": "planar-3r"}).json()
     c("get", f"/api/sessions/{session['session']}/scene", 200)

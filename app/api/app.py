@@ -18,7 +18,16 @@ from app.dynamics.chain import ModelError
 from app.dynamics.validate import StateError
 
 from . import access as access_mod
-from . import docs, routes_export, routes_lessons, routes_methods, routes_robots, routes_sessions, uploads
+from . import (
+    docs,
+    routes_export,
+    routes_lessons,
+    routes_methods,
+    routes_robots,
+    routes_sessions,
+    routes_trajectory,
+    uploads,
+)
 from .json import JSON
 from .registry import RobotRegistry, UnknownRobot
 from .routes_view import router as view_router
@@ -175,6 +184,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.include_router(routes_export.router)
     app.include_router(routes_sessions.router)
     app.include_router(routes_methods.router)
+    app.include_router(routes_trajectory.router)
     app.include_router(routes_lessons.router)
     app.include_router(make_router(host, settings.allowed_origins))
     app.include_router(access_mod.make_router(access))

@@ -332,3 +332,37 @@ class WidgetOpCountRow(Out):
     lagrange_add: int
     ratio_mul: float
     ratio_add: float
+
+
+# --- trajectory ---------------------------------------------------------------------------------------
+
+
+class TrajectoryPeak(Out):
+    """Joint ``joint`` (1 … n): the signed τ of largest |τ| and its time; the effort limit."""
+
+    joint: int
+    tau: float = Field(description="N·m or N")
+    t: float = Field(description="s")
+    limit: float = Field(description="effort limit, N·m or N")
+    ratio: float | None = Field(None, description="|τ| / limit")
+    over: bool
+    parts: dict[str, float] = Field(description="peak |part| per part over the motion, N·m or N")
+
+
+class TrajectoryResponse(Out):
+    """Per joint, per sample: ``q[i][k]`` is joint i+1 at ``t[k]``; SI units."""
+
+    robot: str
+    kind: Literal["cubic", "quintic", "sine"]
+    duration: float
+    t: list[float]
+    q: list[list[float]]
+    qd: list[list[float]]
+    qdd: list[list[float]]
+    tau: list[list[float]]
+    inertial: list[list[float]]
+    coriolis: list[list[float]]
+    gravity: list[list[float]]
+    friction: list[list[float]]
+    peaks: list[TrajectoryPeak]
+    warnings: list[str] | None = Field(None, description="joints whose motion leaves their range")

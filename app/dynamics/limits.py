@@ -98,3 +98,10 @@ def as_dict() -> dict:
         "max_qd": MAX_QD,
         "max_qdd": MAX_QDD,
     }
+
+
+#: the inverse problem over a motion (``POST /api/robots/{id}/trajectory``): at most this many samples,
+#: a duration in (0, MAX_TRAJ_DURATION] s, a sine's frequency in [0, MAX_TRAJ_FREQUENCY] Hz
+MAX_TRAJ_SAMPLES = 2000
+MAX_TRAJ_DURATION = 60.0
+MAX_TRAJ_FREQUENCY = 50.0
