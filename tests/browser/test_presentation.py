@@ -3,11 +3,13 @@
 - Presentation mode at 2× font scale: the 3D view and the torque table fit the screen without scrolling
   at 1920×1080 and 1366×768, in German and English, for the robot with the most joints (Panda); the
   3D labels follow the scale (the state's overlays.label_scale, the viewer's snapshot); the ? list.
-- A sequence of five states (live and stepper, another robot among them) saved, exported as a file,
-  imported in a fresh browser and stepped through with the presenter's PageDown/PageUp reproduces each
-  state exactly: the state (q, q̇, q̈ bit for bit, switches, parts, frames, vectors, units), the mode and
-  the stepper's step, the numbers (data-value). The camera: when js/url.js has a camera key, the
-  entry's link carries it (checked through the link, see test_sequence_link_carries_every_url_key).
+- A sequence of five states (live and stepper, another robot among them, camera presets, an explicit
+  camera, the arcs' common scale) saved, exported as a file, imported in a fresh browser and stepped
+  through with the presenter's PageDown/PageUp reproduces each state exactly: the state (q, q̇, q̈ bit for
+  bit, switches, parts, frames, vectors, units), the mode and the stepper's step, the numbers
+  (data-value), the URL's cam key and the session's 3D view as the server holds it (camera, scale; the
+  viewer is stubbed here, so the client's rendered camera is not read).
+- The simulation's settings are URL keys, so an entry restores them.
 - The sequence as a link opens in another browser; Back returns to the previous state.
 """
 
