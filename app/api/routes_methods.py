@@ -14,7 +14,9 @@ import asyncio
 import dataclasses
 import hashlib
 import multiprocessing
+import os
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Annotated
@@ -61,11 +63,28 @@ def _evaluate(robot, q, qd, qdd) -> dict:  # runs in a pool's process
     return lagrange(robot, q, qd, qdd)
 
 
+def _watch_parent(parent: int) -> None:
+    """In a pool's process: end it when the server's process is gone (also after a kill; a clean exit
+    of the server ends its pools itself)."""
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(2.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _pool(index: int) -> ProcessPoolExecutor:
     with _lock:
         pool = _pools[index]
         if pool is None:
-            pool = _pools[index] = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"))
+            pool = _pools[index] = ProcessPoolExecutor(
+                1,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=_watch_parent,
+                initargs=(os.getpid(),),
+            )
         return pool
 
 
