@@ -157,3 +157,27 @@ def test_chrome_hidden_controls_and_every_part_visible(viewer_context, api, shot
     page.wait_for_timeout(2000)
     shot(page, "busy-panda-top-common")
     page.close()
+
+
+def test_a_link_with_a_camera_reproduces_the_view(page, api):
+    """cam=… and scale=… of a link reach the session's view (kept for the viewer's connect) and stay in
+    the URL the lab writes; a bad cam is ignored (the default view)."""
+    open_lab(page, "/lab/ur5?lang=en&cam=1.5,-2,1.2,0,0,0.4,0,0,1&scale=common")
+    sid = settled(page)["session"]
+    deadline = time.monotonic() + 10
+    while (view := _view(page, sid)[1])["camera"] is None:
+        assert time.monotonic() < deadline, view
+        page.wait_for_timeout(100)
+    assert view["camera"] == {"position": [1.5, -2.0, 1.2], "look_at": [0.0, 0.0, 0.4], "up": [0.0, 0.0, 1.0]}
+    assert view["scale"] == "common"
+    page.wait_for_function(
+        "() => new URLSearchParams(location.search).get('cam') === '1.5,-2,1.2,0,0,0.4,0,0,1'"
+        " && new URLSearchParams(location.search).get('scale') === 'common'"
+    )
+    page.locator('[data-view3d="side"]').click()
+    page.wait_for_function("() => new URLSearchParams(location.search).get('cam') === 'side'")
+    open_lab(page, "/lab/ur5?lang=en&cam=sideways")
+    sid = settled(page)["session"]
+    page.wait_for_timeout(300)
+    assert _view(page, sid)[1]["preset"] == "iso"
+    assert page.js_errors == []
