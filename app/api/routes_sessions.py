@@ -216,9 +216,10 @@ async def lab_socket(ws: WebSocket, sid: str):
                 if pending is None:
                     continue
                 # the dynamics take ~20 µs: computed right here, answered at once; a mode that may
-                # cost more (the simulation) runs in the bounded worker threads
+                # cost more (the simulation) runs in the bounded worker threads, and so does any
+                # message while this session's simulation plays (its frame holds the session's lock)
                 for msg in pending if mode.ordered else [pending]:
-                    if getattr(mode, "offload", False):
+                    if getattr(mode, "offload", False) or session.ticking():
                         reply = await to_thread.run_sync(session.handle, kind, msg, limiter=SIM_LIMITER)
                     else:
                         reply = session.handle(kind, msg)
