@@ -517,3 +517,44 @@ def test_sequence_keeps_simulation_settings(page):
         k: search.get(k) for k in ("src", "kp", "kd", "target", "dt", "speed", "method")
     }
     assert page.js_errors == []
+
+
+def test_sequence_entry_and_back_move_the_real_camera(viewer_context):
+    """With the real viewer: an entry's explicit camera is where the client's camera goes, and Back
+    returns it to the preset before."""
+    page = viewer_context.new_page()
+    open_lab(page, f"/lab/lecture-2link?lang=en&cam={CAM}")
+    page.wait_for_function("() => window.__robodynSequence")
+
+    def client(want_camera):
+        for _ in range(150):
+            v = page.evaluate(VIEW.replace("scale: j.scale", "scale: j.scale, client: j.client"))
+            if v.get("client") and v["camera"] == want_camera:
+                return v
+            page.wait_for_timeout(100)
+        raise AssertionError(f"the client's camera never matched {want_camera}: {v}")
+
+    explicit = {"position": [1.5, -0.8, 1.1], "look_at": [0, 0, 0.4], "up": [0, 0, 1]}
+    client(explicit)
+    page.locator('#sequence [data-seq="save"]').click()
+    page.locator('[data-view3d="top"]').click()
+    page.wait_for_function("() => new URLSearchParams(location.search).get('cam') === 'top'")
+    for _ in range(100):  # the top preset's framing, once the client has turned to it
+        before = client(None)["client"]
+        if abs(before["position"][2] - explicit["position"][2]) > 1e-3 or before["up"] != explicit["up"]:
+            break
+        page.wait_for_timeout(100)
+    assert before["up"] != pytest.approx(explicit["up"], abs=1e-6)
+    page.evaluate("() => window.__robodynSequence.go(0)")
+    got = client(explicit)
+    for key in ("position", "look_at", "up"):
+        for _ in range(50):  # the client reports the camera it was moved to a moment later
+            got = client(explicit)
+            if all(abs(a - b) < 1e-9 for a, b in zip(got["client"][key], explicit[key], strict=True)):
+                break
+            page.wait_for_timeout(100)
+        assert got["client"][key] == pytest.approx(explicit[key], abs=1e-9), key
+    page.go_back()
+    back = client(None)
+    assert back["preset"] == "top"
+    assert back["client"]["position"] == pytest.approx(before["position"], abs=1e-9)
