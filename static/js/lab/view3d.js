@@ -125,13 +125,14 @@ export function initView3d(host) {
   function dashSvg(part) {
     const N = host.notation.parts[part];
     const svg = document.createElementNS(SVG, "svg");
-    svg.setAttribute("viewBox", "0 0 36 8");
+    svg.setAttribute("viewBox", "0 0 56 8");
     svg.setAttribute("class", "view3d-dash");
     svg.setAttribute("aria-hidden", "true");
     const line = document.createElementNS(SVG, "line");
     const width = part === "total" ? 4.5 : 3;
-    Object.entries({ x1: 1, y1: 4, x2: 35, y2: 4, stroke: N.colour, "stroke-width": width }).forEach(([k, v]) => line.setAttribute(k, v));
-    if (N.dash && N.dash.length) line.setAttribute("stroke-dasharray", N.dash.map((x) => x * 2.5 * width).join(" "));
+    Object.entries({ x1: 1, y1: 4, x2: 55, y2: 4, stroke: N.colour, "stroke-width": width }).forEach(([k, v]) => line.setAttribute(k, v));
+    // the sample draws 1.5 line widths per dash unit (the 3D arcs 2.5), so that a whole period fits
+    if (N.dash && N.dash.length) line.setAttribute("stroke-dasharray", N.dash.map((x) => x * 1.5 * width).join(" "));
     svg.append(line);
     return svg;
   }
