@@ -104,7 +104,10 @@ def test_3d_view_as_png(viewer_context):
         "() => document.querySelector('#viewer-placeholder').classList.contains('gone')", timeout=60_000
     )
     page.wait_for_timeout(3000)
-    name, data = saved(page, '[data-export-view="3d"]', timeout=90_000)
+    try:
+        name, data = saved(page, '[data-export-view="3d"]', timeout=90_000)
+    except Exception:
+        pytest.fail(f"no PNG: {page.locator('[data-export-view-status]').inner_text()}")
     assert name == "lecture-2link-3d.png" and data[:8] == b"\x89PNG\r\n\x1a\n"
     (Path(__file__).resolve().parents[2] / "test-artifacts" / "export-3d.png").write_bytes(data)
     img = iio.imread(io.BytesIO(data), extension=".png")

@@ -23,7 +23,13 @@ async function saveView(lab, status) {
   const w = Math.round(Math.min(3840, Math.max(64, pane?.width || 1280)));
   const h = Math.round(Math.min(2160, Math.max(64, pane?.height || 720)));
   try {
-    const res = await fetch(`/api/sessions/${encodeURIComponent(s.session)}/view.png?width=${w}&height=${h}&token=${encodeURIComponent(s.token || "")}`);
+    const url = `/api/sessions/${encodeURIComponent(s.session)}/view.png?width=${w}&height=${h}&token=${encodeURIComponent(s.token || "")}`;
+    let res = await fetch(url);
+    // 409: the viewer is still connecting; 504: it did not send a frame in time (a busy machine): retry
+    for (let k = 0; k < 3 && (res.status === 409 || res.status === 504); k++) {
+      await new Promise((r) => setTimeout(r, 2000));
+      res = await fetch(url);
+    }
     if (!res.ok) {
       let detail = `HTTP ${res.status}`;
       try {
