@@ -112,7 +112,10 @@ class ViewerHost:
         """The pane changed its aspect ratio (e.g. presentation mode): frame the preset again."""
         view = session.view
         aspect, shown = float(client.camera.aspect), view.get("aspect")
-        if session.client is not client or not isinstance(view.get("camera") or "iso", str) or not shown:
+        if session.client is not client or not isinstance(view.get("camera") or "iso", str):
+            return
+        if not shown:  # the pane's aspect when the viewer connected (framed with it)
+            view["aspect"] = aspect
             return
         if abs(aspect - shown) > 0.03 * shown:
             threading.Thread(target=frame_view, args=(session,), daemon=True).start()
