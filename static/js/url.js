@@ -30,6 +30,8 @@ export const MODE_KEYS = {
   ne: ["step"],
   // the simulation's settings (js/modes/sim/url.js)
   sim: ["src", "kp", "kd", "target", "tq", "tau", "dt", "speed", "method", "limits"],
+  // the trajectory's motion (js/modes/traj.js)
+  traj: ["move", "from", "to", "dur", "n", "tj"],
 };
 
 /** Delay of the URL after slider input: replaceState at slider rate would be throttled by the browser. */

@@ -151,7 +151,7 @@ export class TimePlot {
           y: { range: () => this.yRange() },
         },
         axes: [
-          axis(th, { label: "t [s]", labelSize: 16, size: 22, values: (u, vals) => vals.map((v) => tickText(v, 1)) }),
+          axis(th, { label: "t [s]", labelSize: 16, size: 22, values: (u, vals) => vals.map((v) => tickText(v, vals.length > 1 ? Math.abs(vals[1] - vals[0]) : 1)) }),
           axis(th, {
             label: () => (this.unit ? `[${this.unit}]` : ""),
             labelSize: 14,
