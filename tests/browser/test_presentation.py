@@ -182,6 +182,15 @@ def test_presentation_contrast_and_scale_are_kept(page):
     page.wait_for_function("() => document.documentElement.classList.contains('contrast')")
     assert page.evaluate("() => document.documentElement.dataset.presentScale") == "1.5"
     page.wait_for_function("() => window.__robodyn.lastSent.overlays.label_scale === 1.5")
+    # the number keys choose the modes in the order of their tabs; ? lists them with the tabs' labels
+    page.keyboard.press("2")
+    page.wait_for_function("() => window.robodynLab.mode === 'ne'")
+    page.keyboard.press("1")
+    page.wait_for_function("() => window.robodynLab.mode === 'live'")
+    page.keyboard.press("?")
+    text = page.locator("#shortcuts").inner_text()
+    assert "Live, Newton–Euler, Simulation" in text
+    page.keyboard.press("Escape")
     assert page.js_errors == []
 
 

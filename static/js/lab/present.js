@@ -19,7 +19,8 @@ export const SCALES = [1, 1.5, 2];
 const STORE_KEY = "robodyn.present";
 const ON_KEY = "robodyn.present.on"; // sessionStorage: a sequence's entry for another robot loads its page
 
-const MODES = ["live", "ne", "sim", "lagrange"]; // keys 1–4
+/** The lab's modes in the order of their tabs: keys 1, 2, … choose them. */
+const modeTabs = () => [...document.querySelectorAll("#mode-tabs [data-mode]")];
 
 const el = (tag, props = {}, ...children) => {
   const e = document.createElement(tag);
@@ -55,7 +56,7 @@ const SHORTCUTS = [
   [["Space"], "keys.play"],
   [["← →"], "keys.steps"],
   [["F"], "keys.fit"],
-  [["1 2 3 4"], "keys.modes"],
+  [["MODES"], "keys.modes"],
   [["+ −"], "keys.scale"],
   [["C"], "keys.contrast"],
   [["Alt+←"], "keys.back"],
@@ -148,11 +149,13 @@ export class Presentation {
 
   renderKeys() {
     const names = KEY_NAMES[getLang()] || KEY_NAMES.en;
+    const tabs = modeTabs();
     this.keyList.replaceChildren(
-      ...SHORTCUTS.flatMap(([keys, what]) => [
-        el("dt", {}, ...keys.map((k) => el("kbd", {}, names[k] || k))),
-        el("dd", { dataset: { i18n: what } }),
-      ]),
+      ...SHORTCUTS.flatMap(([keys, what]) =>
+        keys[0] === "MODES" // 1 … n and the tabs' own labels
+          ? [el("dt", {}, el("kbd", {}, tabs.map((_, i) => i + 1).join(" "))), el("dd", {}, tabs.map((b) => b.textContent.trim()).join(", "))]
+          : [el("dt", {}, ...keys.map((k) => el("kbd", {}, names[k] || k))), el("dd", { dataset: { i18n: what } })],
+      ),
     );
   }
 
@@ -271,7 +274,10 @@ export class Presentation {
 
   toggleHelp(show = this.help.hidden) {
     this.help.hidden = !show;
-    if (show) this.help.querySelector("button").focus();
+    if (!show) return;
+    this.renderKeys(); // the mode tabs as they are now
+    applyI18n(this.help);
+    this.help.querySelector("button").focus();
   }
 
   // ---- keys ------------------------------------------------------------------------------------------
@@ -294,7 +300,9 @@ export class Presentation {
     else if (key === "-") act(() => this.setScale(SCALES[Math.max(0, SCALES.indexOf(this.scale) - 1)]));
     else if (key === "f" || key === "F") {
       if (this.host.fit()) ev.preventDefault();
-    } else if (/^[1-4]$/.test(key)) act(() => this.host.setMode(MODES[Number(key) - 1]));
+    } else if (/^[1-9]$/.test(key) && modeTabs()[Number(key) - 1]) {
+      act(() => this.host.setMode(modeTabs()[Number(key) - 1].dataset.mode));
+    }
     else if (key === " " && !(ev.target instanceof HTMLButtonElement)) {
       if (play(this.host.mode())) ev.preventDefault();
     }
