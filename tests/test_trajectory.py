@@ -169,3 +169,53 @@ def test_core_refuses_bad_timing():
         traj.point_to_point(Q0, Q1, 1.0, 2.5)
     with pytest.raises(StateError, match="duration"):
         traj.point_to_point(Q0, Q1, float("inf"), 10)
+
+
+def _exercise(eid: str, seed: str):
+    from app.lessons import content, exercises
+
+    return exercises.make_instance(content.get_lesson("dynamic-model").exercise(eid), seed)
+
+
+def _check(inst, values: dict, lang="en"):
+    from app.lessons import exercises
+
+    answer = {k: {"value": repr(float(v)), "unit": ""} for k, v in values.items()}
+    return exercises.check(inst, answer, attempts=1, give_up=False, lang=lang)
+
+
+@pytest.mark.parametrize("seed", ["1", "matr-42", "x"])
+def test_half_time_exercise_factors_and_mistakes(seed):
+    inst = _exercise("trajectory-half-time", seed)
+    ref = {f.key: float(f.reference) for f in inst.fields}
+    # same path, T/2: M q̈ and n grow by 4 (θ̈ ∝ 1/T², θ̇² ∝ 1/T²), g stays
+    assert ref == pytest.approx({"inertial": 4.0, "coriolis": 4.0, "gravity": 1.0}, rel=1e-9)
+    assert _check(inst, {"inertial": 4, "coriolis": 4, "gravity": 1})["correct"]
+    r = _check(inst, {"inertial": 2, "coriolis": 4, "gravity": 1})
+    assert not r["correct"] and "1/T²" in r["fields"]["inertial"]["message"]
+    r = _check(inst, {"inertial": 4, "coriolis": 4, "gravity": 4}, lang="de")
+    assert not r["correct"] and "Stellung" in r["fields"]["gravity"]["message"]
+    assert "mode=traj" in inst.solution_link and "from=sliders" in inst.solution_link
+
+
+def test_peak_exercise_is_the_lab_link_s_peak(client):
+    inst = _exercise("trajectory-peak", "4711")
+    link = inst.solution_link
+    from urllib.parse import parse_qs, urlsplit
+
+    qs = {k: v[0] for k, v in parse_qs(urlsplit(link).query).items()}
+    assert qs["mode"] == "traj" and qs["move"] == "quintic" and qs["from"] == "sliders"
+    robot = builtin_robot("lecture-2link")
+    body = {
+        "kind": "quintic",
+        "q0": [float(x) for x in qs["q"].split(",")],
+        "q1": robot.poses[qs["to"]].tolist(),
+        "duration": float(qs["dur"]),
+        "samples": int(qs["n"]),
+    }
+    peaks = client.post("/api/robots/lecture-2link/trajectory", json=body).json()["peaks"]
+    # the link writes q with fewer digits: the same peak to ~1e-7
+    assert float(inst.fields[0].reference) == pytest.approx(abs(peaks[0]["tau"]), rel=1e-6)
+    gravity_only = peaks[0]["parts"]["gravity"]
+    r = _check(inst, {"answer": gravity_only}, lang="en")
+    assert not r["correct"] and "gravity torque alone" in r["fields"]["answer"]["message"]

@@ -22,6 +22,7 @@ from . import (
     moving_frames,
     newton_euler,
     symbolic,
+    trajectory,
 )
 from .common import Generator
 
@@ -36,6 +37,9 @@ GENERATORS: dict[str, Generator] = {
         dynamic_model.tau_part,
         dynamic_model.dominant_part,
         dynamic_model.direct_problem,
+        # lesson 1: the inverse problem over a motion (trajectory)
+        trajectory.trajectory_peak,
+        trajectory.trajectory_time_scaling,
         # lessons 2 and 4: moving frames, neighbouring links
         moving_frames.moving_point,
         moving_frames.neighbour_vectors,

@@ -1,7 +1,8 @@
 // The trajectory mode's three plots (shared/plot.js on uPlot), each over the whole motion 0 … T:
 // the joint values θ(t) of every joint; the total torque τ_i(t) of the joint shown with its effort
-// limit ±limit as dashed lines; the parts of τ_i(t) (inertial, Coriolis/centrifugal, gravity,
-// friction, colours and labels from static/notation.json).
+// limit ±limit as dashed lines (left out, and said so in the title, while |τ| stays below a fifth of
+// it); the parts of τ_i(t) (inertial, Coriolis/centrifugal, gravity, friction, colours and labels
+// from static/notation.json). The τ plot's element carries data-limit-shown (true | false).
 //
 // Test hooks: [data-plot="traj-q"|"traj-tau"|"traj-parts"] hold the plots (see shared/plot.js for
 // theirs: .tplot-chart data-points, legend items [data-series] data-count/data-min/data-max).
@@ -14,6 +15,8 @@ import { fmt } from "../../format.js";
 export const PARTS = ["inertial", "coriolis", "gravity", "friction"];
 const SUB = "₁₂₃₄₅₆₇₈₉";
 const LIMIT_COLOUR = "#b3261e";
+/** the limit is drawn when the peak |τ| reaches this fraction of it */
+const LIMIT_SHOWN = 0.2;
 
 export class TrajPlots {
   constructor(robot, notation) {
@@ -77,7 +80,8 @@ export class TrajPlots {
     const i = this.joint + 1;
     const lim = this.limit();
     this.titles.q.textContent = t("traj.plot.q");
-    this.titles.tau.textContent = t("traj.plot.tau", { i, limit: Number.isFinite(lim) ? `${fmt(lim, 1)} ${this.tauUnit(this.joint)}` : "–" });
+    const limit = Number.isFinite(lim) ? `${fmt(lim, 1)} ${this.tauUnit(this.joint)}` : "–";
+    this.titles.tau.textContent = t(this.limitShown === false ? "traj.plot.tau_far" : "traj.plot.tau", { i, limit });
     this.titles.parts.textContent = t("traj.plot.parts", { i });
     const lang = getLang();
     this.parts?.relabel(Object.fromEntries(PARTS.map((p) => [p, this.N.partLabel(p, lang)])));
@@ -107,8 +111,18 @@ export class TrajPlots {
       this.tau.push(tk, { tau: res.tau[j][k] });
       this.parts.push(tk, Object.fromEntries(PARTS.map((p) => [p, res[p][j][k]])));
     });
+    this.drawLimit();
+  }
+
+  /** ±limit as dashed lines, unless |τ| stays below a fifth of it (the curve would be a flat line). */
+  drawLimit() {
     const lim = this.limit();
-    this.tau.setRefLines(Number.isFinite(lim) ? [{ y: lim, color: LIMIT_COLOUR }, { y: -lim, color: LIMIT_COLOUR }] : []);
+    const res = this.result;
+    const peak = res ? Math.max(...res.tau[this.joint].map(Math.abs)) : 0;
+    this.limitShown = Number.isFinite(lim) && peak >= LIMIT_SHOWN * lim;
+    this.bodies.tau.dataset.limitShown = String(this.limitShown);
+    this.tau.setRefLines(this.limitShown ? [{ y: lim, color: LIMIT_COLOUR }, { y: -lim, color: LIMIT_COLOUR }] : []);
+    this.relabel();
   }
 
   destroy() {
