@@ -184,6 +184,9 @@ def test_robot_files_have_no_unknown_top_level_keys():
         "source",
         "urdf",
         "lock_joints",
+        "names",
+        "pose_names",
+        "tip",
     }
     for rid in IDS:
         unknown = set(toml_of(rid)) - known

@@ -16,6 +16,7 @@ from app.dynamics.chain import ModelError, Robot
 from app.dynamics.dh import robot_from_dh
 from app.dynamics.library import builtin_robot, robot_ids
 from app.dynamics.urdf import example_robot_data_share, robot_from_urdf
+from app.viewer import geometry
 
 from .store import RobotStore
 
@@ -137,7 +138,9 @@ class RobotRegistry:
         else:
             share = str(example_robot_data_share())
             tree = str(self.store.tree(rid, definition["files"]))
-            xml, warnings, proxies = package.prepared_urdf(definition, tree, [share])
+            xml, warnings, proxies = package.prepared_urdf(
+                definition, tree, [share], count_triangles=geometry.triangle_count
+            )
             dirs = [tree, share]
             robot = robot_from_urdf(
                 rid, xml=xml, package_dirs=dirs, tip=definition["tip"], lock_joints=definition["locked"]

@@ -29,12 +29,13 @@ import posixpath
 import stat
 import struct
 import zipfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 from .chain import ModelError
-from .urdf_tree import parse_urdf, resolve_mesh
+from .urdf_checks import resolve_mesh
+from .urdf_tree import parse_urdf
 
 #: bytes: the uploaded archive (or all files of a folder upload) together
 MAX_ARCHIVE_BYTES = 50_000_000
@@ -336,12 +337,17 @@ PROXY_DIR = ".robodyn-proxy"
 
 
 def prepared_urdf(
-    definition: dict, tree: str, app_dirs: Sequence[str] = ()
+    definition: dict,
+    tree: str,
+    app_dirs: Sequence[str] = (),
+    count_triangles: Callable[[str], int] | None = None,
 ) -> tuple[str, list[str], dict[str, str]]:
     """The URDF text of a stored definition for pinocchio, the warnings, and proxy path → mesh path.
 
-    Each visual mesh that resolves in the upload is read here (with trimesh: its triangles counted, an
-    unreadable one found) and then named in the URDF by a *proxy* under ``tree`` (one triangle): the
+    Each visual mesh that resolves in the upload is read here by ``count_triangles`` (the viewer's mesh
+    reader, :func:`app.viewer.geometry.triangle_count`: its triangles counted, an unreadable one found;
+    the core reads no mesh formats itself; without a counter an upload's meshes are dropped, said so)
+    and then named in the URDF by a *proxy* under ``tree`` (one triangle): the
     app draws the meshes itself (:mod:`app.viewer.geometry`), so pinocchio never loads them — its mesh
     loader holds the GIL for seconds on a large mesh. :func:`restore_mesh_paths` puts the real paths
     back into pinocchio's geometry objects. A visual whose mesh is not in the upload or cannot be read is
@@ -379,7 +385,9 @@ def prepared_urdf(
     faces: dict[str, int] = {}
     for path in dict.fromkeys(p for _, _, p in visuals):
         try:
-            faces[path] = triangle_count(path)
+            if count_triangles is None:
+                raise ValueError("no mesh reader given")
+            faces[path] = count_triangles(path)
         except Exception as exc:  # trimesh raises many kinds for a broken file
             faces[path] = -1
             unreadable.append(f"{PurePosixPath(path).relative_to(tree)} ({str(exc)[:80]})")
@@ -441,17 +449,6 @@ def restore_mesh_paths(visual_model, proxies: dict[str, str]) -> None:
         real = proxies.get(str(Path(geom.meshPath).resolve())) or proxies.get(str(geom.meshPath))
         if real is not None:
             geom.meshPath = real
-
-
-def triangle_count(path: str) -> int:
-    """Triangles of a mesh file (read with trimesh); raises if the file holds none or cannot be read."""
-    import trimesh
-
-    loaded = trimesh.load(path, force="mesh", process=False)
-    n = len(getattr(loaded, "faces", ()))
-    if n == 0:
-        raise ValueError("no triangles")
-    return n
 
 
 def tip_candidates(urdf: str) -> list[str]:

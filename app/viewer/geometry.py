@@ -196,6 +196,15 @@ def urdf_pieces(robot: Robot) -> list[Piece]:
     return pieces
 
 
+def triangle_count(path: str) -> int:
+    """Triangles of a mesh file (read with trimesh); raises if the file holds none or cannot be read."""
+    loaded = trimesh.load(path, force="mesh", process=False)
+    n = len(getattr(loaded, "faces", ()))
+    if n == 0:
+        raise ValueError("no triangles")
+    return n
+
+
 def _safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
 
