@@ -39,30 +39,13 @@ from . import overlays as ov
 from .arrows import Arrows
 from .colors import HIGHLIGHT_RGB, PART_COLORS, U_C_RGB, U_NEXT_RGB
 from .geometry import robot_pieces
+from .readback import drawn_vectors, link_poses, node_pose, quat_wxyz
 from .scales import SCALE_MODES, scale_rows
 from .trace import LABEL_SCREEN_SCALE, Trace
 
 GHOST_OPACITY = 0.3
 #: the total's arcs are drawn this much thicker than the parts' (its second cue besides black)
 TOTAL_WIDTH = 1.5
-
-
-def _quat_wxyz(R: np.ndarray) -> np.ndarray:
-    x, y, z, w = pin.Quaternion(np.asarray(R, dtype=float)).coeffs()
-    return np.array([w, x, y, z])
-
-
-def _rotation_from_wxyz(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = (float(v) for v in q)
-    return pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
-
-
-def _node_pose(handle) -> np.ndarray:
-    """4×4 pose of a scene node in its parent node, as held by the viser handle (what was sent)."""
-    T = np.eye(4)
-    T[:3, :3] = _rotation_from_wxyz(handle.wxyz)
-    T[:3, 3] = handle.position
-    return T
 
 
 class RobotScene:
@@ -147,7 +130,7 @@ class RobotScene:
                 s.add_glb(
                     f"{self._link_names[piece.joint]}/{piece.name}",
                     glb_data=piece.glb(),
-                    wxyz=_quat_wxyz(T[:3, :3]),
+                    wxyz=quat_wxyz(T[:3, :3]),
                     position=T[:3, 3],
                 )
             )
@@ -162,7 +145,7 @@ class RobotScene:
                 axes_length=0.09 * L,
                 axes_radius=0.0045 * L,
                 origin_radius=0.008 * L,
-                wxyz=_quat_wxyz(T[:3, :3]),
+                wxyz=quat_wxyz(T[:3, :3]),
                 position=T[:3, 3],
                 visible=False,
             )
@@ -369,7 +352,7 @@ class RobotScene:
                         opacity=GHOST_OPACITY,
                         cast_shadow=False,
                         receive_shadow=False,
-                        wxyz=_quat_wxyz(T[:3, :3]),
+                        wxyz=quat_wxyz(T[:3, :3]),
                         position=T[:3, 3],
                         visible=False,
                     )
@@ -409,20 +392,20 @@ class RobotScene:
                 for row in rows:
                     row["visible"] = bool(self._part_lines[part].visible)  # as sent to viser
             frames = []
-            link_poses = self._link_poses()
+            poses = link_poses(self._root, self._links)
             for i, fr in enumerate(self._frames):
-                T = link_poses[i] @ _node_pose(fr)
+                T = poses[i] @ node_pose(fr)
                 frames.append(
                     {
                         "index": i,
                         "name": f"frame_{i}",
                         "matrix": T.tolist(),
                         "position": T[:3, 3].tolist(),
-                        "wxyz": _quat_wxyz(T[:3, :3]).tolist(),
+                        "wxyz": quat_wxyz(T[:3, :3]).tolist(),
                         "visible": bool(fr.visible),
                     }
                 )
-            vectors = self._drawn_vectors(link_poses)
+            vectors = drawn_vectors(self, poses)
             return {
                 "robot": self.robot.id,
                 "q": self._q.tolist(),
@@ -453,35 +436,6 @@ class RobotScene:
                 **self._trace.snapshot(),
             }
 
-    def _link_poses(self) -> list[np.ndarray]:
-        """World poses of the joint nodes j0 … jn, composed from what the viser handles hold."""
-        poses, T = [], _node_pose(self._root)
-        for node in self._links:  # nested like the chain
-            T = T @ _node_pose(node)
-            poses.append(T)
-        return poses
-
-    def _drawn_vectors(self, link_poses: list[np.ndarray]) -> dict:
-        """The drawn ⁱu_{i+1} and ⁱu_Ci in the world frame, read back from the arrows' node geometry."""
-        out: dict = {"visible": self._vectors_visible, "u_next": [], "u_c": []}
-        for i, arrows, items in self._vector_groups:
-            T = link_poses[i]
-            for k, (kind, index) in enumerate(items):
-                origin = T[:3, :3] @ arrows.starts[k] + T[:3, 3]
-                vector = T[:3, :3] @ arrows.vectors[k]
-                out[kind].append({"index": index, "origin": origin.tolist(), "vector": vector.tolist()})
-        if self._vectors_world is not None:
-            for k, j in enumerate(self._prismatic_u):
-                out["u_next"].append(
-                    {
-                        "index": int(j),
-                        "origin": self._vectors_world.starts[k].tolist(),
-                        "vector": self._vectors_world.vectors[k].tolist(),
-                    }
-                )
-        out["u_next"].sort(key=lambda row: row["index"])
-        return out
-
     # ----------------------------------------------------------------------------- view settings
 
     def set_scale_mode(self, mode: str) -> None:
@@ -502,7 +456,7 @@ class RobotScene:
         the lecture frames' origins and the torque arcs shown (for framing the camera,
         :mod:`app.viewer.camera`)."""
         with self._lock:
-            poses = self._link_poses()
+            poses = link_poses(self._root, self._links)
             pts = [box @ poses[j][:3, :3].T + poses[j][:3, 3] for j, box in self._corners]
             pts.append(np.array([(poses[i] @ T)[:3, 3] for i, T in enumerate(self._frame_local)]))
             if self._arcs is not None:  # and the torque arcs drawn now, with their arrowheads
