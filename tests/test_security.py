@@ -135,6 +135,18 @@ def test_the_join_link_never_sends_a_student_elsewhere(student):
         assert r.headers["location"] == "/", target
 
 
+def test_guessing_the_key_is_bounded_per_address(course_app):
+    with TestClient(course_app, base_url="http://lab.example.edu", client=("10.9.9.9", 1)) as guesser:
+        codes = [guesser.post("/api/join", json={"key": f"guess-{k}"}).status_code for k in range(12)]
+        assert codes == [403] * 10 + [429] * 2
+        assert guesser.post("/api/join", json={"key": "abcd-efgh-jkmn"}).status_code == 429, (
+            "not even the key"
+        )
+        assert guesser.get("/join?key=abcd-efgh-jkmn", follow_redirects=False).status_code == 429
+    with TestClient(course_app, base_url="http://lab.example.edu", client=("10.9.9.8", 1)) as other:
+        assert other.post("/api/join", json={"key": "abcd-efgh-jkmn"}).status_code == 200
+
+
 def test_tools_may_send_the_key_as_a_header(student):
     assert student.get("/api/robots", headers={"X-Course-Key": "abcd-efgh-jkmn"}).status_code == 200
     assert student.get("/api/robots", headers={"X-Course-Key": "abcd"}).status_code == 401

@@ -25,7 +25,9 @@ import hmac
 import ipaddress
 import os
 import secrets
-from dataclasses import dataclass
+import threading
+import time
+from dataclasses import dataclass, field
 from http.cookies import SimpleCookie
 from pathlib import Path
 from urllib.parse import quote
@@ -72,6 +74,25 @@ class Access:
     course: bool
     course_key: str
     lecturer_key: str
+    #: client address → times of its wrong keys in the last WRONG_WINDOW s (a key set by hand may be
+    #: short: guessing is bounded to WRONG_KEYS tries per window and address)
+    _wrong: dict[str, list[float]] = field(default_factory=dict, repr=False)
+    _wrong_lock: threading.Lock = field(default_factory=threading.Lock, repr=False)
+    WRONG_KEYS = 10
+    WRONG_WINDOW = 600.0
+
+    def guesses_left(self, client: str, wrong: bool = False) -> bool:
+        """Whether ``client`` may try another key (and count this one if ``wrong``)."""
+        now = time.monotonic()
+        with self._wrong_lock:
+            times = [t for t in self._wrong.get(client, []) if now - t < self.WRONG_WINDOW]
+            if wrong:
+                times.append(now)
+            if times:
+                self._wrong[client] = times
+            else:
+                self._wrong.pop(client, None)
+            return len(times) < self.WRONG_KEYS
 
     @classmethod
     def from_settings(cls, settings: Settings) -> Access:
@@ -159,8 +180,12 @@ def make_router(access: Access) -> APIRouter:
         if not access.course:
             return RedirectResponse(target, 303)
         if key is not None:
+            client = request.client.host if request.client else ""
+            if not access.guesses_left(client):
+                raise HTTPException(429, "too many wrong keys from your address; try again in 10 minutes")
             role = access.key_role(key)
             if role is None:
+                access.guesses_left(client, wrong=True)
                 return RedirectResponse(f"/join?wrong=1&next={quote(target)}", 303)
             resp = RedirectResponse(target, 303)
             for c in access.set_cookies(role, request.url.scheme == "https"):
@@ -173,8 +198,12 @@ def make_router(access: Access) -> APIRouter:
         """The key from the join page: 200 {role} with the cookie(s), 403 for a wrong key."""
         if not access.course:
             return JSONResponse({"role": "local"})
+        client = request.client.host if request.client else ""
+        if not access.guesses_left(client):
+            raise HTTPException(429, "too many wrong keys from your address; try again in 10 minutes")
         role = access.key_role(body.key)
         if role is None:
+            access.guesses_left(client, wrong=True)
             raise HTTPException(403, "this is not the course key (ask your lecturer)")
         resp = JSONResponse({"role": role})
         for c in access.set_cookies(role, request.url.scheme == "https"):
