@@ -10,9 +10,10 @@
 // The parts: traj/strings.js (UI strings), traj/plots.js (the plots), traj/table.js (the peaks).
 // Test hooks: window.__robodynTraj = {runs, status, request, last (the newest answer)}; on the panel
 // data-traj-status (ready | running | done | error); [data-traj="<control>"] on the controls;
-// [data-traj-error] the server's message; see traj/plots.js and traj/table.js for theirs.
+// [data-traj-error] the server's message; [data-traj-warnings] the joints whose motion leaves their
+// range; see traj/plots.js and traj/table.js for theirs.
 
-import { t, apply as applyI18n } from "../i18n.js";
+import { t, apply as applyI18n, translateDetail } from "../i18n.js";
 import { loadNotation } from "../notation.js";
 import { api as http } from "../api.js";
 import { fmt, parseNumber } from "../format.js";
@@ -80,7 +81,7 @@ class TrajMode {
       samples: n >= 2 && n <= 2000 ? n : 201,
       joint: tj >= 1 && tj <= this.n ? tj - 1 : 0,
       amplitude: new Array(this.n).fill(0.3),
-      frequency: new Array(this.n).fill(0.5),
+      frequency: Array.from({ length: this.n }, (_, i) => 0.5 + 0.25 * i), // the joints' curves apart
       phase: new Array(this.n).fill(0),
     };
     this.plots = new TrajPlots(this.robot, notation);
@@ -137,6 +138,7 @@ class TrajMode {
     this.sineBox = this.buildSine();
     this.statusEl = el("span", { class: "traj-status sim-status" });
     this.errorEl = el("div", { class: "error-line", role: "alert", dataset: { trajError: "" }, hidden: true });
+    this.warnEl = el("div", { class: "hint traj-warnings", dataset: { trajWarnings: "" }, hidden: true });
     this.peaksBox = el("div", { class: "traj-peaks-box" });
     const plotBox = el("div", { class: "traj-plots" }, ...this.plots.nodes());
     return el(
@@ -158,6 +160,7 @@ class TrajMode {
       this.sineBox,
       tr("p", "traj.gravity_note", t, { class: "hint" }),
       this.errorEl,
+      this.warnEl,
       plotBox,
       this.peaksBox,
     );
@@ -271,12 +274,14 @@ class TrajMode {
       this.hook.last = res;
       this.hook.runs += 1;
       this.errorEl.hidden = true;
+      this.warnEl.textContent = (res.warnings || []).map((w) => `⚠ ${translateDetail(w)}`).join(" · ");
+      this.warnEl.hidden = !res.warnings?.length;
       this.plots.show(res);
       this.showPeaks(res);
       this.setStatus("done");
     } catch (exc) {
       if (exc.name === "AbortError") return;
-      this.showError(String(exc.message || exc));
+      this.showError(translateDetail(String(exc.message || exc)));
     }
   }
 
