@@ -36,7 +36,8 @@ APP_CSP = (
     f"frame-src 'self' {LOOPBACK_SOURCES}; "
     "worker-src 'self' blob:; object-src 'none'; base-uri 'self'; form-action 'self'; frame-ancestors 'self'"
 )
-#: viser's client is one HTML file with its bundle inline (decoded and run by an inline loader)
+#: viser's client is one HTML file with its bundle inline (decoded and run by an inline loader); it
+#: instantiates WebAssembly and evaluates strings (checked in chromium: without 'unsafe-eval' it throws)
 VIEWER_CSP = (
     "default-src 'self'; script-src 'self' 'unsafe-inline' 'unsafe-eval' blob: data:; "
     "style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; font-src 'self' data:; "
