@@ -44,11 +44,10 @@ VIEWER_CSP = (
     "connect-src 'self' data: blob:; worker-src 'self' blob: data:; object-src 'none'; base-uri 'self'; "
     f"frame-ancestors 'self' {LOOPBACK_SOURCES}"
 )
-#: FastAPI's /docs and /redoc load Swagger UI / ReDoc from jsDelivr with an inline start script
+#: /docs: the vendored Swagger UI with its inline start script (static/vendor/swagger-ui)
 DOCS_CSP = (
-    "default-src 'self'; script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net; "
-    "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net; img-src 'self' data: https:; "
-    "worker-src 'self' blob:; object-src 'none'; frame-ancestors 'self'"
+    "default-src 'self'; script-src 'self' 'unsafe-inline'; style-src 'self' 'unsafe-inline'; "
+    "img-src 'self' data:; worker-src 'self' blob:; object-src 'none'; frame-ancestors 'self'"
 )
 _UNSAFE = {"POST", "PUT", "PATCH", "DELETE"}
 
