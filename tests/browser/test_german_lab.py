@@ -37,6 +37,7 @@ READY = {
     "ne": "#mode-ne .ne-in-table tbody tr",
     "sim": "#mode-sim[data-sim-ready]:not([data-sim-pending])",
     "lagrange": "[data-lg-math='tau'], [data-lg-refusal]:not([hidden])",
+    "traj": "#mode-traj[data-traj-status='done'] [data-peak-joint]",
 }
 
 
@@ -60,7 +61,7 @@ def test_no_english_in_the_german_lab(page):
     for rid in ROBOTS:
         open_lab(page, f"/lab/{rid}?lang=de")
         settled(page)
-        for mode in ("live", "ne", "sim", "lagrange"):
+        for mode in ("live", "ne", "sim", "lagrange", "traj"):
             page.click(f'#mode-tabs [data-mode="{mode}"]')
             if mode in READY:
                 page.wait_for_selector(READY[mode], timeout=60_000)

@@ -100,6 +100,22 @@ def test_quintic_on_the_panda_shows_the_api_numbers(page, api, shot):
         arg=max(expected["tau"][1]),
     )
     shot(page, "panda-quintic")
+    # a sine per joint around the sliders' pose: the amplitudes, frequencies and phases as typed
+    before = runs(page)
+    page.select_option('[data-traj="kind"]', "sine")
+    done_after(page, before)
+    before = runs(page)
+    page.fill('[data-traj="amplitude"][data-joint="1"]', "0.2")
+    page.locator('[data-traj="amplitude"][data-joint="1"]').dispatch_event("change")
+    done_after(page, before)
+    req = page.evaluate("() => window.__robodynTraj.request")
+    assert req["kind"] == "sine" and "q1" not in req and req["amplitude"][1] == 0.2
+    assert req["frequency"] == [0.5 + 0.25 * i for i in range(robot["dof"])]
+    _, expected = api("POST", "/api/robots/panda/trajectory", req)
+    for p in expected["peaks"]:
+        row = page.locator(f'[data-peak-joint="{p["joint"]}"]')
+        assert float(row.get_attribute("data-value")) == p["tau"]
+    assert page.locator('[data-traj="to"]').is_hidden()
     assert not page.js_errors
 
 
