@@ -31,7 +31,7 @@ export const MODE_KEYS = {
   // the simulation's settings (js/modes/sim/url.js)
   sim: ["src", "kp", "kd", "target", "tq", "tau", "dt", "speed", "method", "limits"],
   // the trajectory's motion (js/modes/traj.js)
-  traj: ["move", "from", "to", "dur", "n", "tj"],
+  traj: ["move", "from", "to", "dur", "n", "tj", "amp", "freq", "ph"],
 };
 
 /** Delay of the URL after slider input: replaceState at slider rate would be throttled by the browser. */

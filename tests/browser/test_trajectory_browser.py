@@ -116,6 +116,12 @@ def test_quintic_on_the_panda_shows_the_api_numbers(page, api, shot):
         row = page.locator(f'[data-peak-joint="{p["joint"]}"]')
         assert float(row.get_attribute("data-value")) == p["tau"]
     assert page.locator('[data-traj="to"]').is_hidden()
+    # the link reproduces the sine
+    link = page.evaluate("() => location.pathname + location.search")
+    assert "amp=0.3%2C0.2" in link or "amp=0.3,0.2" in link
+    page.goto(link)
+    poll(page, f"() => {DONE}")
+    assert page.evaluate("() => window.__robodynTraj.request") == req
     assert not page.js_errors
 
 

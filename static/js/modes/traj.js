@@ -5,7 +5,8 @@
 // torques of every joint against the motor limits. Gravity and friction follow the panel's switches.
 //
 // URL keys (js/url.js MODE_KEYS.traj): move (quintic | cubic | sine), from, to (a pose name or
-// "sliders"), dur (T, s), n (samples), tj (the joint shown, 1 … n).
+// "sliders"), dur (T, s), n (samples), tj (the joint shown, 1 … n); for a sine amp, freq, ph (one
+// number per joint, comma-separated: A in rad or m, f in Hz, φ in rad).
 //
 // The parts: traj/strings.js (UI strings), traj/plots.js (the plots), traj/table.js (the peaks).
 // Test hooks: window.__robodynTraj = {runs, status, request, last (the newest answer)}; on the panel
@@ -80,12 +81,19 @@ class TrajMode {
       duration: T > 0 ? T : 1,
       samples: n >= 2 && n <= 2000 ? n : 201,
       joint: tj >= 1 && tj <= this.n ? tj - 1 : 0,
-      amplitude: new Array(this.n).fill(0.3),
-      frequency: Array.from({ length: this.n }, (_, i) => 0.5 + 0.25 * i), // the joints' curves apart
-      phase: new Array(this.n).fill(0),
+      amplitude: this.list("amp", new Array(this.n).fill(0.3)),
+      frequency: this.list("freq", Array.from({ length: this.n }, (_, i) => 0.5 + 0.25 * i)), // curves apart
+      phase: this.list("ph", new Array(this.n).fill(0)),
     };
     this.plots = new TrajPlots(this.robot, notation);
     this.plots.joint = this.s.joint;
+  }
+
+  /** A URL key of n finite numbers (comma-separated), else `fallback`. */
+  list(name, fallback) {
+    const text = this.api.urlKey(name);
+    const v = text == null ? [] : text.split(",").map(Number);
+    return v.length === this.n && v.every(Number.isFinite) ? v : fallback;
   }
 
   start() {
@@ -233,6 +241,9 @@ class TrajMode {
       dur: String(this.s.duration),
       n: String(this.s.samples),
       tj: String(this.s.joint + 1),
+      amp: sine ? this.s.amplitude.join(",") : null,
+      freq: sine ? this.s.frequency.join(",") : null,
+      ph: sine ? this.s.phase.join(",") : null,
     });
   }
 
