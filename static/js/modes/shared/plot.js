@@ -47,8 +47,16 @@ function tickText(v, step) {
   const a = Math.abs(v);
   let s;
   if (a !== 0 && (a >= 1e5 || a < 1e-3)) s = v.toExponential(1);
-  else s = v.toFixed(Math.max(0, Math.min(6, -Math.floor(Math.log10(step || 1) + 1e-9))));
+  else s = v.toFixed(stepDecimals(step));
   return localize(s.replace("-", MINUS));
+}
+
+/** The decimals that show a tick step exactly (0.025 → 3, 0.5 → 1, 20 → 0), at most 6. */
+function stepDecimals(step) {
+  const st = Math.abs(step) || 1;
+  let d = Math.max(0, -Math.floor(Math.log10(st) + 1e-9));
+  while (d < 6 && Math.abs(st * 10 ** d - Math.round(st * 10 ** d)) > 1e-6 * st * 10 ** d) d++;
+  return Math.min(6, d);
 }
 
 /** A y axis wide enough for its longest tick label (uPlot's `size` hook; 11 px font). */

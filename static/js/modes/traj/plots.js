@@ -10,7 +10,7 @@
 import { t, getLang } from "../../i18n.js";
 import { el } from "../shared/dom.js";
 import { TimePlot } from "../shared/plot.js";
-import { fmt } from "../../format.js";
+import { sig } from "../../format.js";
 
 export const PARTS = ["inertial", "coriolis", "gravity", "friction"];
 const SUB = "₁₂₃₄₅₆₇₈₉";
@@ -80,7 +80,7 @@ export class TrajPlots {
     const i = this.joint + 1;
     const lim = this.limit();
     this.titles.q.textContent = t("traj.plot.q");
-    const limit = Number.isFinite(lim) ? `${fmt(lim, 1)} ${this.tauUnit(this.joint)}` : "–";
+    const limit = Number.isFinite(lim) ? `${sig(lim, 4)} ${this.tauUnit(this.joint)}` : "–";
     this.titles.tau.textContent = t(this.limitShown === false ? "traj.plot.tau_far" : "traj.plot.tau", { i, limit });
     this.titles.parts.textContent = t("traj.plot.parts", { i });
     const lang = getLang();
