@@ -8,7 +8,8 @@ The lecture ("Vergleich der Ansätze") quotes, for n joints::
 
 (the lecture's own figures; it names no source for them, and an attribution to a paper of 1980 could
 not be checked against that paper, so the app attributes them to the lecture only. The Lagrange figure
-is for a 4×4-matrix formulation in the manner of Uicker and Kahn). Here both methods are *run* on a float-like scalar, :class:`.counting.Counted`, that counts every
+is for a 4×4-matrix formulation in the manner of Uicker and Kahn). Here both methods are *run* on a
+float-like scalar, :class:`.counting.Counted`, that counts every
 multiplication and addition (a subtraction counts as an addition, a division separately; negation,
 sin and cos are not arithmetic and are counted apart as ``trig``):
 
