@@ -165,3 +165,25 @@ def test_feedback_in_singular_and_plural(lang):
     assert one[lang][1] in ui.t("fb.solution_after", lang, n=1)
     assert ui.t("fb.entries", lang, n=2).startswith("2 ")
     assert "{n}" not in ui.t("fb.solution_after", lang, n=3) and "3" in ui.t("fb.solution_after", lang, n=3)
+
+
+@pytest.mark.parametrize("robot_id", ["lecture-2link", "stanford-arm", "puma560", "panda"])
+def test_robot_detail_carries_the_link_parameters(client, robot_id):
+    """GET /api/robots/{id}: the DH rows (DH robots) and per link m_i, ⁱu_Ci, ᶜⁱI, as in the robot file."""
+    from app.dynamics.library import builtin_robot
+
+    robot = builtin_robot(robot_id)
+    body = client.get(f"/api/robots/{robot_id}").json()
+    assert len(body["links"]) == robot.dof
+    for got, link in zip(body["links"], robot.links, strict=True):
+        assert got["mass"] == link.mass
+        assert np.allclose(got["u_c"], link.u_c, rtol=0, atol=0)
+        assert np.allclose(got["inertia"], link.I_c, rtol=0, atol=0)
+    if robot.source == "dh":
+        assert [r["a"] for r in body["dh"]] == [float(r["a"]) for r in robot.dh]
+        assert [r["alpha"] for r in body["dh"]] == [float(r["alpha"]) for r in robot.dh]
+        assert [r["joint"] for r in body["dh"]] == [j.type for j in robot.joints]
+    else:
+        assert body.get("dh") is None
+    if robot_id == "lecture-2link":  # the slide's example: a₁ = a₂, point masses in the middle
+        assert body["links"][0]["u_c"] == [-0.5 * body["dh"][0]["a"], 0.0, 0.0]

@@ -207,4 +207,34 @@ def robot_detail(robot: Robot) -> dict:
     for j, joint in zip(out["joints"], robot.joints, strict=True):
         j["velocity"] = joint.velocity
         j["effort"] = joint.effort
+    out.update(link_parameters(robot))
+    return out
+
+
+def link_parameters(robot: Robot) -> dict:
+    """What a student needs to redo an example by hand: the DH rows (standard DH, as in the lecture:
+    a_i and d_i in m, α_i and the θ offset in rad; DH robots only) and per link i its mass (kg), ⁱu_Ci
+    (m, frame {i}) and ᶜⁱI (kg·m², about C_i, axes of frame {i})."""
+    out: dict = {
+        "links": [
+            {
+                "name": lk.name,
+                "mass": float(lk.mass),
+                "u_c": np.asarray(lk.u_c, dtype=float).tolist(),
+                "inertia": np.asarray(lk.I_c, dtype=float).tolist(),
+            }
+            for lk in robot.links
+        ]
+    }
+    if robot.source == "dh" and robot.dh:
+        out["dh"] = [
+            {
+                "joint": row["joint"],
+                "a": float(row["a"]),
+                "alpha": float(row["alpha"]),
+                "d": float(row["d"]),
+                "theta": float(row["theta"]),
+            }
+            for row in robot.dh
+        ]
     return out

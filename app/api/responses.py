@@ -86,6 +86,27 @@ class CatalogEntry(Out):
     file: str
 
 
+class DhRow(Out):
+    """One standard-DH row (lecture frames): a_i, d_i in m; α_i and the θ offset in rad."""
+
+    joint: Literal["revolute", "prismatic"]
+    a: float
+    alpha: float
+    d: float
+    theta: float = Field(
+        description="offset added to the joint variable θ_i (rad); for prismatic joints the fixed θ_i"
+    )
+
+
+class LinkParameters(Out):
+    """Link i: mass (kg), ⁱu_Ci (m, in frame {i}), ᶜⁱI (kg·m², about C_i, axes of frame {i})."""
+
+    name: str
+    mass: float
+    u_c: list[float]
+    inertia: list[list[float]]
+
+
 class RobotDetail(RobotSummary):
     joints: list[JointDetail]
     poses: dict[str, list[float]]
@@ -97,6 +118,10 @@ class RobotDetail(RobotSummary):
     notes: list[str] | None = None
     warnings: list[str] | None = None
     chain: ChainInfo | None = None
+    links: list[LinkParameters] = Field(
+        description="per link: mass, ⁱu_Ci, ᶜⁱI (the numbers to redo an example)"
+    )
+    dh: list[DhRow] | None = Field(None, description="the standard-DH table (DH robots only)")
 
 
 # --- dynamics -----------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@ import { jointSymbol } from "../joints.js";
 import { tex } from "../math.js";
 import { getLang } from "../i18n.js";
 import { LabNotices } from "./notices.js";
+import { LabParams } from "./params.js";
 
 export class NumbersPanel {
   /** `notation`: the notation table (js/notation.js): part order, colours, TeX, labels. */
@@ -22,6 +23,7 @@ export class NumbersPanel {
     this.drawn = [];
     this.last = null;
     this.notices = new LabNotices(robot); // the state's warnings, the robot's notes (js/lab/notices.js)
+    this.params = new LabParams(robot); // the DH table and link parameters (js/lab/params.js)
     this.buildTable();
     this.buildHeat();
     this.relabel();
@@ -143,6 +145,7 @@ export class NumbersPanel {
       th.title = `${def.name[lang]}: ${this.notation.partLabel(part, lang)}`;
     }
     this.notices?.relabel();
+    this.params?.relabel();
     if (this.last) this.update(this.last, this.drawn);
   }
 
