@@ -314,3 +314,23 @@ def test_part_colours_stay_apart_for_colour_blind_viewers(kind):
         for b in PART_ORDER[i + 1 :]
     )
     assert worst[0] >= 15.0, worst
+
+
+def test_frame_labels_of_a_spherical_wrist_do_not_overlap():
+    """Puma's wrist frames {4}, {5}, {6} share their origin in every pose: one label names all three
+    (three labels on one point were unreadable); frames that are apart keep their own label."""
+    puma = builtin_robot("puma560")
+    texts = ov.frame_label_texts(ov.OverlayLayout.from_robot(puma, 1.0, 1.0), ov.robot_size(puma))
+    assert texts == ["{0}", "{1}", "{2}", "{3}", "{4} {5} {6}", "", ""]
+    two = builtin_robot("lecture-2link")
+    assert ov.frame_label_texts(ov.OverlayLayout.from_robot(two, 1.0, 1.0), ov.robot_size(two)) == [
+        "{0}",
+        "{1}",
+        "{2}",
+    ]
+    # the shared label is right: those origins coincide at random poses
+    rng = np.random.default_rng(3)
+    for _ in range(5):
+        q = rng.uniform(-1, 1, puma.dof)
+        poses = frame_poses(puma, q)
+        assert np.allclose(poses[4][:3, 3], poses[5][:3, 3]) and np.allclose(poses[4][:3, 3], poses[6][:3, 3])

@@ -455,3 +455,29 @@ def u_label_positions(layout: OverlayLayout) -> tuple[np.ndarray, np.ndarray]:
     o = layout.F[:, :3, 3]
     u_next = np.where(layout.prismatic[:, None], o, 0.5 * o)
     return u_next, 0.5 * (o + layout.u_c_local)
+
+
+def frame_label_texts(layout: OverlayLayout, size: float) -> list[str]:
+    """The labels of the lecture frames {0} … {n}: "{i}", but frames whose origins coincide in every
+    pose (ⁱu_{i+1} = 0 across a revolute joint, as at a spherical wrist) share one label "{4} {5} {6}"
+    on the first of them (the others get none), so that the labels do not lie on top of each other.
+
+    ``size``: the robot's size (m); origins closer than 1e-6 of it count as one.
+    """
+    n = len(layout.prismatic)
+    o = layout.F[:, :3, 3]
+    same_as_next = [
+        (not bool(layout.prismatic[i])) and float(np.linalg.norm(o[i])) < 1e-6 * size for i in range(n)
+    ]
+    texts = [f"{{{i}}}" for i in range(n + 1)]
+    i = 0
+    while i <= n:
+        j = i
+        while j < n and same_as_next[j]:
+            j += 1
+        if j > i:
+            texts[i] = " ".join(f"{{{k}}}" for k in range(i, j + 1))
+            for k in range(i + 1, j + 1):
+                texts[k] = ""
+        i = j + 1
+    return texts

@@ -139,6 +139,7 @@ class RobotScene:
         self._frame_local = [self.robot.T_base.copy()] + [self._F[i] for i in range(n)]
         self._frames = []
         self._labels = []  # every label of the scene (their size follows set_label_scale)
+        frame_texts = ov.frame_label_texts(self.layout, L)
         for i, T in enumerate(self._frame_local):
             fr = s.add_frame(
                 f"{self._link_names[i]}/frame_{i}",
@@ -152,7 +153,7 @@ class RobotScene:
             self._labels.append(
                 s.add_label(
                     f"{self._link_names[i]}/frame_{i}/label",
-                    f"{{{i}}}",
+                    frame_texts[i],
                     position=(0.02 * L, 0.02 * L, 0.02 * L),
                     anchor="bottom-left",
                     font_screen_scale=LABEL_SCREEN_SCALE,
