@@ -316,3 +316,20 @@ def test_a_mesh_referenced_many_times_is_loaded_once():
     pieces = robot_pieces(robot)
     assert _load_mesh_file.cache_info().misses - before <= 1, "the viewer decodes the file once"
     assert len({id(p.mesh) for p in pieces if p.role == "mesh"}) == 1, "and shares it between the pieces"
+
+
+def test_one_offline_export_at_a_time():
+    """An HTML export costs seconds of CPU (meshcat's static HTML): while one is being made, another
+    request gets 429 with a message instead of queueing behind it; afterwards exports work again."""
+    from app.api import routes_export
+
+    with TestClient(create_app(Settings(viewer=False))) as client:
+        body = {"q": [0.1, 0.2], "qd": [0.0, 0.0], "qdd": [0.0, 0.0]}
+        assert routes_export._slots.acquire(blocking=False)  # an export "in flight"
+        try:
+            r = client.post("/api/robots/lecture-2link/export/html?kind=state", json=body)
+            assert r.status_code == 429 and "another export" in r.json()["detail"]
+        finally:
+            routes_export._slots.release()
+        r = client.post("/api/robots/lecture-2link/export/html?kind=state", json=body)
+        assert r.status_code == 200 and "<html" in r.text.lower()

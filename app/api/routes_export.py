@@ -9,9 +9,10 @@ with no server and no internet (for a learning platform or slides).
 
 from __future__ import annotations
 
+import threading
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, HTTPException, Query
 from fastapi.responses import HTMLResponse
 from pydantic import ConfigDict, Field
 
@@ -26,6 +27,10 @@ router = APIRouter(prefix="/api/robots", tags=["export"])
 
 #: the longest simulation run an export integrates (s) and its time step bounds (s)
 MAX_EXPORT_SECONDS = 10.0
+#: exports at once in this process (one costs 1–3 s of CPU and 30–40 MB for Panda): a student asking for
+#: more gets 429 instead of slowing down the others' sliders
+MAX_CONCURRENT_EXPORTS = 1
+_slots = threading.BoundedSemaphore(MAX_CONCURRENT_EXPORTS)
 
 
 class ExportRequest(StateRequest):
@@ -40,7 +45,7 @@ class ExportRequest(StateRequest):
 @router.post(
     "/{robot_id}/export/html",
     response_class=HTMLResponse,
-    responses=errors(404, 413, 422),
+    responses=errors(404, 413, 422, 429),
     summary="One offline HTML file (meshcat): the state, a Newton–Euler walk or a simulation run",
 )
 def export_html(
@@ -49,9 +54,18 @@ def export_html(
     registry: Registry,
     kind: Annotated[Literal["state", "walk", "sim"], Query()] = "state",
 ):
+    robot = registry.get(robot_id)
+    if not _slots.acquire(blocking=False):
+        raise HTTPException(429, "another export is being made right now; try again in a few seconds")
+    try:
+        return _export(robot, body, kind)
+    finally:
+        _slots.release()
+
+
+def _export(robot, body: ExportRequest, kind: str) -> HTMLResponse:
     from app.viewer.meshcat_export import export_html as render
 
-    robot = registry.get(robot_id)
     st = _state(robot, body)
     state = {"q": st.q, "qd": st.qd, "qdd": st.qdd, "f_N": st.f_N, "n_N": st.n_N}
     opts = {"gravity": st.gravity, "friction": st.friction}
