@@ -101,7 +101,8 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
     assert card.get_attribute("data-state") == "solved"
     assert card.locator("select[data-unit=answer]").input_value() == "N·mm"
     assert page.locator("#seed-value").inner_text() == seed
-    assert page.locator("#progress-badge").text_content().startswith("1 of 4")
+    total = len(content.get_lesson("dynamic-model").exercises)
+    assert page.locator("#progress-badge").text_content().startswith(f"1 of {total}")
     card.scroll_into_view_if_needed()
     page.screenshot(path=str(ARTIFACTS / "lessons-4-reloaded.png"))
 
@@ -122,7 +123,7 @@ def test_lesson_language_exercise_and_progress(base_url, context, tmp_path):
 
     # the lesson list shows it too
     page.goto(f"{server}/lessons")
-    page.wait_for_selector("li[data-lesson=dynamic-model] .progress:text('1 of 4')")
+    page.wait_for_selector(f"li[data-lesson=dynamic-model] .progress:text('1 of {total}')")
     page.screenshot(path=str(ARTIFACTS / "lessons-5-index.png"), full_page=True)
     assert not errors, errors
 
