@@ -12,18 +12,12 @@
 
 import { t } from "./i18n.js";
 import { parseNumber } from "./format.js";
+import { ensureCss } from "./modes/shared/dom.js";
 
 export const INERTIA = ["Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"];
 const FIELDS = [...INERTIA, "friction"];
 const CSS = "/static/css/dh_form.css";
 
-function loadCss() {
-  if (document.querySelector(`link[href="${CSS}"]`)) return;
-  const link = document.createElement("link");
-  link.rel = "stylesheet";
-  link.href = CSS;
-  document.head.append(link);
-}
 
 function extraCell() {
   const td = document.createElement("td");
@@ -70,7 +64,7 @@ function enhance(tr) {
 export function bindDhExtras(table) {
   if (!table || table.dataset.extras) return;
   table.dataset.extras = "1";
-  loadCss();
+  ensureCss(CSS);
   const head = table.tHead?.rows[0];
   if (head) {
     const th = document.createElement("th");

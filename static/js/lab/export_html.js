@@ -4,6 +4,7 @@
 // the end of the side panel: a choice of what to export and a button; the status line says what happened.
 
 import { getLang } from "../i18n.js";
+import { postForFile, saveBlob } from "../modes/shared/dom.js";
 
 const TEXT = {
   en: { title: "Offline export", state: "this state", walk: "Newton–Euler walk", sim: "simulation run (2 s)", button: "Export HTML", busy: "exporting …", done: "saved", failed: "export failed" },
@@ -23,31 +24,12 @@ function body(lab) {
 async function exportHtml(lab, kind, status) {
   status.textContent = tx("busy");
   try {
-    const res = await fetch(`/api/robots/${encodeURIComponent(lab.robot.id)}/export/html?kind=${kind}`, {
-      method: "POST",
-      headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body(lab)),
-    });
-    if (!res.ok) {
-      let detail = `HTTP ${res.status}`;
-      try {
-        const j = await res.json();
-        detail = typeof j.detail === "string" ? j.detail : JSON.stringify(j.detail);
-      } catch {
-        /* keep the status */
-      }
-      throw new Error(detail);
-    }
-    const file = /filename="?([^";]+)"?/.exec(res.headers.get("content-disposition") || "")?.[1] || `${lab.robot.id}-${kind}.html`;
-    const url = URL.createObjectURL(await res.blob());
-    const a = document.createElement("a");
-    a.href = url;
-    a.download = file;
-    a.hidden = true;
-    document.body.append(a);
-    a.click();
-    a.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 10_000);
+    const { blob, file } = await postForFile(
+      `/api/robots/${encodeURIComponent(lab.robot.id)}/export/html?kind=${kind}`,
+      body(lab),
+      `${lab.robot.id}-${kind}.html`,
+    );
+    saveBlob(blob, file);
     status.textContent = `${tx("done")}: ${file}`;
   } catch (exc) {
     status.textContent = `${tx("failed")}: ${exc.message || exc}`;

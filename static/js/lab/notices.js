@@ -11,16 +11,10 @@
 // Texts are the server's (English), in German where js/i18n.js knows the sentence (translateDetail).
 
 import { t, translateDetail } from "../i18n.js";
+import { bindPopover, ensureCss } from "../modes/shared/dom.js";
 
 const CSS = "/static/css/notices.css";
 
-function loadCss() {
-  if (document.querySelector(`link[href="${CSS}"]`)) return;
-  const link = document.createElement("link");
-  link.rel = "stylesheet";
-  link.href = CSS;
-  document.head.append(link);
-}
 
 function items(list) {
   return Array.isArray(list) ? list.filter((x) => typeof x === "string" && x) : [];
@@ -28,7 +22,7 @@ function items(list) {
 
 export class LabNotices {
   constructor(robot) {
-    loadCss();
+    ensureCss(CSS);
     this.notes = items(robot.notes);
     this.warnings = items(robot.warnings);
     this.state = [];
@@ -65,21 +59,7 @@ export class LabNotices {
     title.append(wrap);
     this.button = wrap.querySelector("button");
     this.pop = wrap.querySelector(".robot-info-pop");
-    this.button.addEventListener("click", (ev) => {
-      ev.stopPropagation();
-      this.toggle(this.pop.hidden);
-    });
-    document.addEventListener("click", (ev) => {
-      if (!this.pop.hidden && !wrap.contains(ev.target)) this.toggle(false);
-    });
-    document.addEventListener("keydown", (ev) => {
-      if (ev.key === "Escape" && !this.pop.hidden) this.toggle(false);
-    });
-  }
-
-  toggle(open) {
-    this.pop.hidden = !open;
-    this.button.setAttribute("aria-expanded", String(open));
+    this.toggle = bindPopover(wrap, this.button, this.pop);
   }
 
   /** The `warnings` of a `dynamics` message (missing: none). Cheap when nothing changed. */

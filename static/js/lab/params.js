@@ -5,6 +5,7 @@
 
 import { t } from "../i18n.js";
 import { fmt } from "../format.js";
+import { bindPopover } from "../modes/shared/dom.js";
 
 const DEG = 180 / Math.PI;
 const vec = (v) => `(${v.map((x) => fmt(x, 4)).join("; ")})`;
@@ -44,22 +45,8 @@ export class LabParams {
     title.append(wrap);
     this.button = wrap.querySelector("button");
     this.pop = wrap.querySelector("#robot-params-pop");
-    this.button.addEventListener("click", (ev) => {
-      ev.stopPropagation();
-      this.toggle(this.pop.hidden);
-    });
-    document.addEventListener("click", (ev) => {
-      if (!this.pop.hidden && !wrap.contains(ev.target)) this.toggle(false);
-    });
-    document.addEventListener("keydown", (ev) => {
-      if (ev.key === "Escape" && !this.pop.hidden) this.toggle(false);
-    });
+    this.toggle = bindPopover(wrap, this.button, this.pop);
     this.relabel();
-  }
-
-  toggle(open) {
-    this.pop.hidden = !open;
-    this.button.setAttribute("aria-expanded", String(open));
   }
 
   relabel() {

@@ -57,3 +57,66 @@ export async function copyText(text) {
   ta.remove();
   return ok;
 }
+
+/** Link a stylesheet once (a module that brings its own CSS). */
+export function ensureCss(href) {
+  if (document.querySelector(`link[href="${href}"]`)) return;
+  document.head.append(el("link", { rel: "stylesheet", href }));
+}
+
+/**
+ * POST `body` as JSON to `path` and return the file it answers: {blob, file} (the name from
+ * Content-Disposition, else `fallback`). Throws an Error with the server's `detail` on 4xx/5xx.
+ */
+export async function postForFile(path, body, fallback) {
+  const res = await fetch(path, {
+    method: "POST",
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify(body),
+  });
+  if (!res.ok) {
+    let detail = `HTTP ${res.status}`;
+    try {
+      const j = await res.json();
+      detail = typeof j.detail === "string" ? j.detail : JSON.stringify(j.detail);
+    } catch {
+      /* keep the status */
+    }
+    throw new Error(detail);
+  }
+  const disp = res.headers.get("content-disposition") || "";
+  return { blob: await res.blob(), file: /filename="?([^";]+)"?/.exec(disp)?.[1] || fallback };
+}
+
+/** Let the browser save `blob` as `file` (a hidden link, clicked once). */
+export function saveBlob(blob, file) {
+  const url = URL.createObjectURL(blob);
+  const a = el("a", { href: url, download: file });
+  a.hidden = true;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}
+
+/**
+ * A button that opens and closes `pop` (a click outside or Esc closes it); returns toggle(open).
+ * Used by the lab's robot info and parameter popovers.
+ */
+export function bindPopover(wrap, button, pop) {
+  const toggle = (open) => {
+    pop.hidden = !open;
+    button.setAttribute("aria-expanded", String(open));
+  };
+  button.addEventListener("click", (ev) => {
+    ev.stopPropagation();
+    toggle(pop.hidden);
+  });
+  document.addEventListener("click", (ev) => {
+    if (!pop.hidden && !wrap.contains(ev.target)) toggle(false);
+  });
+  document.addEventListener("keydown", (ev) => {
+    if (ev.key === "Escape" && !pop.hidden) toggle(false);
+  });
+  return toggle;
+}
