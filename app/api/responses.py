@@ -36,7 +36,7 @@ def errors(*codes: int) -> dict[int | str, dict[str, Any]]:
         404: "unknown robot, lesson, exercise or session",
         413: "request body too large",
         422: "the request or the state cannot be used (the message says which field and why)",
-        429: "too many open sessions (of this server or of this client), or a derivation or export still running",
+        429: "too many open sessions (of this server or of this client), or a derivation or export running",
     }
     # errors are JSON also where the route answers text (CSV, LaTeX, HTML exports)
     json = {"application/json": {"schema": {"$ref": "#/components/schemas/ErrorDetail"}}}
