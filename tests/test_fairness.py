@@ -252,7 +252,10 @@ def test_oversized_frames_are_refused_by_the_server_before_buffering():
                     await asyncio.wait_for(ws.recv(), 5)
                 return err.value.rcvd.code if err.value.rcvd else None
 
-        assert asyncio.run(attack()) == 1009  # "message too big", from the server's protocol layer
+        # in a thread of its own: the browser tests' sync Playwright keeps an event loop running in this one
+        with ThreadPoolExecutor(1) as pool:
+            code = pool.submit(asyncio.run, attack()).result(timeout=30)
+        assert code == 1009  # "message too big", from the server's protocol layer
     finally:
         server.should_exit = True
         thread.join(10)
