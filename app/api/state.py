@@ -29,7 +29,7 @@ import numpy as np
 
 from app.dynamics import limits
 from app.dynamics.chain import Robot
-from app.dynamics.validate import StateError
+from app.dynamics.validate import StateError, as_vector
 from app.notation import DEFAULT_PARTS, PART_ORDER
 
 AXES = "xyz"
@@ -52,21 +52,6 @@ class State:
     warnings: tuple[str, ...] = ()
 
 
-def _array(name: str, value, n: int) -> np.ndarray:
-    """``value`` as n floats (finiteness is checked by the callers, which name the joint)."""
-    if value is None:
-        raise StateError(f"{name} is missing; expected {n} numbers")
-    if isinstance(value, (str, bytes, Mapping)):
-        raise StateError(f"{name} must be a list of {n} numbers")
-    try:
-        v = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise StateError(f"{name} must be a list of {n} numbers") from None
-    if v.ndim != 1 or v.shape[0] != n:
-        raise StateError(f"{name} must have {n} entries, got {v.size if v.ndim else 'a scalar'}")
-    return v
-
-
 def _check(v: np.ndarray, label, lower: float, upper: float) -> np.ndarray:
     """Every entry finite and in [lower, upper]; ``label(k)`` = (where, name, unit) of entry k."""
     for k, x in enumerate(v):
@@ -84,7 +69,7 @@ def _check(v: np.ndarray, label, lower: float, upper: float) -> np.ndarray:
 def joint_vector(robot: Robot, name: str, value, bound: float, *, lower: float | None = None) -> np.ndarray:
     """A per-joint vector (``q``, ``qd``, ``qdd``, ``friction``, ``tau``) within ±bound (or
     [lower, bound]); messages count joints as the page does, 1 … n, with the joint's unit."""
-    v = _array(name, value, robot.dof)
+    v = as_vector(name, value, robot.dof)
     units = limits.JOINT_UNITS.get(name, ("", ""))
     prismatic = robot.is_prismatic
     label = lambda k: (f"joint {k + 1}", name, units[int(prismatic[k])])  # noqa: E731
@@ -93,7 +78,7 @@ def joint_vector(robot: Robot, name: str, value, bound: float, *, lower: float |
 
 def vector3(name: str, value, bound: float, unit: str) -> np.ndarray:
     """A 3-vector (gravity, tool load) within ±bound; messages name the component x, y, z."""
-    return _check(_array(name, value, 3), lambda k: (name, AXES[k], unit), -bound, bound)
+    return _check(as_vector(name, value, 3), lambda k: (name, AXES[k], unit), -bound, bound)
 
 
 def limit_warnings(robot: Robot, q: np.ndarray) -> tuple[str, ...]:

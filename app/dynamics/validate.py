@@ -91,16 +91,25 @@ def triangle_gap(I: np.ndarray, mass: float = 0.0) -> float:
     return max(0.0, float(c - a - b) - INERTIA_TOL * inertia_scale(I, mass))
 
 
-def check_vector(name: str, value, n: int, *, lower=None, upper=None) -> np.ndarray:
-    """A finite float vector of length n (optionally within [lower, upper] elementwise)."""
+def as_vector(name: str, value, n: int) -> np.ndarray:
+    """``value`` as a float vector of length n (a string or a mapping is no list of numbers);
+    finiteness is left to the caller, which may name the joint (:func:`check_vector` does it here)."""
     if value is None:
         raise StateError(f"{name} is missing; expected {n} numbers")
+    if isinstance(value, (str, bytes, dict)):
+        raise StateError(f"{name} must be a list of {n} numbers")
     try:
         v = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise StateError(f"{name} must be a list of {n} numbers") from None
     if v.ndim != 1 or v.shape[0] != n:
         raise StateError(f"{name} must have {n} entries, got {v.size if v.ndim else 'a scalar'}")
+    return v
+
+
+def check_vector(name: str, value, n: int, *, lower=None, upper=None) -> np.ndarray:
+    """A finite float vector of length n (optionally within [lower, upper] elementwise)."""
+    v = as_vector(name, value, n)
     bad = ~np.isfinite(v)
     if bad.any():
         raise StateError(f"{name}[{int(np.argmax(bad))}] is not a finite number (NaN or infinity)")
