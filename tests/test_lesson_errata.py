@@ -187,3 +187,13 @@ def test_robot_detail_carries_the_link_parameters(client, robot_id):
         assert body.get("dh") is None
     if robot_id == "lecture-2link":  # the slide's example: a₁ = a₂, point masses in the middle
         assert body["links"][0]["u_c"] == [-0.5 * body["dh"][0]["a"], 0.0, 0.0]
+
+
+def test_cuboid_figure_refuses_rates_that_would_overflow(client):
+    """ω, ω̇ of the cuboid figure are bounded: 1e200 rad/s gave ±∞ in n_C (found by the fuzzer)."""
+    r = client.post("/api/lessons/widgets/cuboid", json={"omega": [1e200, 0, 0], "omegad": [0, 0, 0]})
+    assert r.status_code == 422, r.text
+    ok = client.post("/api/lessons/widgets/cuboid", json={"omega": [1.0, 2.0, 0.5], "omegad": [0.1, 0, 0]})
+    assert ok.status_code == 200
+    euler = ok.json()["euler"]
+    assert euler and all(math.isfinite(float(x)) for v in euler.values() for x in np.ravel(v))

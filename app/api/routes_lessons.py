@@ -207,6 +207,8 @@ def preview_formula(body: PreviewRequest):
 # --- numbers for the interactive figures ------------------------------------------------------------------
 
 Pos = Annotated[float, Field(ge=0.0, le=1e4)]
+#: a component of ω (rad/s) or ω̇ (rad/s²) for a figure: bounded, so no product overflows to ±∞
+Rate = Annotated[float, Field(ge=-1e4, le=1e4)]
 
 
 class CuboidRequest(BaseModel):
@@ -214,8 +216,8 @@ class CuboidRequest(BaseModel):
     w: Pos = 1.0
     l: Pos = 2.0
     h: Pos = 3.0
-    omega: list[float] | None = Field(None, min_length=3, max_length=3)
-    omegad: list[float] | None = Field(None, min_length=3, max_length=3)
+    omega: list[Rate] | None = Field(None, min_length=3, max_length=3)
+    omegad: list[Rate] | None = Field(None, min_length=3, max_length=3)
 
 
 @router.post(
