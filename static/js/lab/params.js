@@ -84,7 +84,7 @@ export class LabParams {
         cell(String(i + 1)),
         cell(fmt(lk.mass, 4), "mass", i),
         cell(vec(lk.u_c), "u_c", i),
-        cell(lk.inertia.map((row) => vec(row)).join(" "), "inertia", i),
+        cell(lk.inertia.map((row) => vec(row)).join("\n"), "inertia", i), // one tensor row per line
       );
       return tr;
     });
